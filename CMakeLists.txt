@@ -1,0 +1,52 @@
+# ris — Realistic Image Synthesis, step by step.
+# Layout and conventions: see README.md and DESIGN (shared/DESIGN.md).
+cmake_minimum_required(VERSION 3.20)
+project(ris LANGUAGES CXX)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+option(RIS_WERROR "Treat warnings as errors (on in CI)" OFF)
+option(RIS_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(RIS_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
+option(RIS_TESTS "Build the tests" ON)
+option(RIS_BENCH "Build the benchmarks" ON)
+
+add_compile_options(-Wall -Wextra)
+if(RIS_WERROR)
+  add_compile_options(-Werror)
+endif()
+if(CMAKE_BUILD_TYPE STREQUAL "Release")
+  # -O2 keeps IEEE semantics (no -ffast-math: the stability suite depends on them).
+  add_compile_options(-O2)
+endif()
+if(RIS_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(Threads REQUIRED)
+find_package(glm REQUIRED)
+find_package(tinyexr REQUIRED)
+find_path(STB_INCLUDE_DIR stb_image_write.h PATH_SUFFIXES stb REQUIRED)
+
+# Every target includes headers from the repository root: #include "common/math.hpp".
+include_directories(${CMAKE_SOURCE_DIR})
+
+add_subdirectory(common)
+add_subdirectory(chapters)
+add_subdirectory(tools)
+if(RIS_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(RIS_BENCH)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,12 @@
+# Benchmarks print figures; they are never tests. Embree is optional and used here only.
+file(GLOB RIS_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench_*.cpp)
+find_package(embree 3 QUIET)
+foreach(src ${RIS_BENCH_SOURCES})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_link_libraries(${name} PRIVATE ris_common)
+  if(embree_FOUND)
+    target_link_libraries(${name} PRIVATE embree)
+    target_compile_definitions(${name} PRIVATE RIS_HAVE_EMBREE=1)
+  endif()
+endforeach()

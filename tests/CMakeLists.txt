@@ -1,0 +1,41 @@
+# Catch2 v2 tests. Every tests/test_*.cpp is one executable; every TEST_CASE in it becomes one CTest test
+# whose labels are its Catch2 tags: TEST_CASE("furnace gives Le over 1 minus r", "[analytic][ch08]")
+# is selected by `ctest -L analytic` and by `ctest -L ch08`. Labels in use: unit, analytic, stability,
+# povray, exercise, and the chapter (ch00 ... ch12). A test case without tags is a configure error.
+find_package(Catch2 2 REQUIRED)
+
+file(GLOB RIS_TEST_SUPPORT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/support/*.cpp)
+add_library(ris_test_support STATIC ${RIS_TEST_SUPPORT_SOURCES})
+target_link_libraries(ris_test_support PUBLIC ris_common Catch2::Catch2)
+target_compile_definitions(ris_test_support PUBLIC
+  RIS_SOURCE_DIR="${CMAKE_SOURCE_DIR}" RIS_BIN_DIR="${CMAKE_BINARY_DIR}/bin"
+  RIS_TEST_OUTPUT_DIR="${CMAKE_BINARY_DIR}/test-output")
+file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/test-output)
+
+file(GLOB RIS_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+foreach(src ${RIS_TEST_SOURCES})
+  get_filename_component(exe ${src} NAME_WE)
+  add_executable(${exe} ${src})
+  target_link_libraries(${exe} PRIVATE ris_test_support)
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${src})
+  file(READ ${src} text)
+  string(REGEX MATCHALL "TEST_CASE[ \t\r\n]*\\([ \t\r\n]*\"[^\"]*\"[ \t\r\n]*(,[ \t\r\n]*\"[^\"]*\")?" cases "${text}")
+  foreach(case ${cases})
+    string(REGEX REPLACE "TEST_CASE[ \t\r\n]*\\([ \t\r\n]*\"([^\"]*)\".*" "\\1" name "${case}")
+    if(NOT case MATCHES ",[ \t\r\n]*\"(\\[[^\"]*\\])\"")
+      message(FATAL_ERROR "${src}: TEST_CASE \"${name}\" needs tags, e.g. \"[unit]\"")
+    endif()
+    set(tags "${CMAKE_MATCH_1}")
+    if(name MATCHES "[],[*\\\\]")
+      message(FATAL_ERROR "${src}: TEST_CASE \"${name}\": a name may not contain , [ ] * or \\")
+    endif()
+    string(REGEX MATCHALL "\\[[^]]+\\]" taglist "${tags}")
+    set(labels "")
+    foreach(t ${taglist})
+      string(REGEX REPLACE "^\\[(.*)\\]$" "\\1" t "${t}")
+      list(APPEND labels "${t}")
+    endforeach()
+    add_test(NAME "${exe}: ${name}" COMMAND ${exe} "${name}" WORKING_DIRECTORY ${CMAKE_BINARY_DIR}/test-output)
+    set_tests_properties("${exe}: ${name}" PROPERTIES LABELS "${labels}")
+  endforeach()
+endforeach()

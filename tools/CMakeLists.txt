@@ -1,0 +1,10 @@
+# Small programs beside the chapters: tools/NAME/main.cpp becomes <build>/bin/NAME (e.g. ris_scene).
+file(GLOB RIS_TOOL_DIRS LIST_DIRECTORIES true CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*)
+foreach(dir ${RIS_TOOL_DIRS})
+  if(IS_DIRECTORY ${dir} AND EXISTS ${dir}/main.cpp)
+    get_filename_component(name ${dir} NAME)
+    file(GLOB sources CONFIGURE_DEPENDS ${dir}/*.cpp)
+    add_executable(${name} ${sources})
+    target_link_libraries(${name} PRIVATE ris_common)
+  endif()
+endforeach()
