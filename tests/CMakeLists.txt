@@ -6,7 +6,7 @@ find_package(Catch2 2 REQUIRED)
 
 file(GLOB RIS_TEST_SUPPORT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/support/*.cpp)
 add_library(ris_test_support STATIC ${RIS_TEST_SUPPORT_SOURCES})
-target_link_libraries(ris_test_support PUBLIC ris_common Catch2::Catch2)
+target_link_libraries(ris_test_support PUBLIC ris_common Catch2::Catch2 tinyexr::tinyexr)
 target_compile_definitions(ris_test_support PUBLIC
   RIS_SOURCE_DIR="${CMAKE_SOURCE_DIR}" RIS_BIN_DIR="${CMAKE_BINARY_DIR}/bin"
   RIS_TEST_OUTPUT_DIR="${CMAKE_BINARY_DIR}/test-output")
