@@ -1,0 +1,189 @@
+// sampler: random, stratified (padded jitter) and Owen-scrambled Sobol sample values.
+// pbrt-v4 (Pharr, Jakob, Humphreys 2023), ch. 8.5 (stratified) and 8.7 (Sobol, padded);
+// Burley 2020, "Practical Hash-based Owen Scrambling", JCGT 9(4); Laine and Karras 2011.
+#include "common/sampler.hpp"
+
+#include <algorithm>
+#include <bit>
+
+namespace ris {
+
+namespace {
+
+// The lower 32 bits of a 64-bit hash.
+uint32_t low32(uint64_t v) { return static_cast<uint32_t>(v); }
+
+// 24 random bits of a hash as a float in [0, 1).
+float bits_to_float(uint64_t v) { return static_cast<float>(v & 0xffffffu) * 0x1p-24f; }
+
+// The Laine-Karras style permutation with Burley's constants: every operation (adding, and
+// x ^= x * even) only lets a bit influence MORE significant bits, so on bit-reversed input each
+// output digit depends only on the digits before it: a nested uniform (Owen) scramble.
+uint32_t laine_karras_permutation(uint32_t x, uint32_t seed) {
+  x += seed;
+  x ^= x * 0x6c50b47cu;
+  x ^= x * 0xb82f1e52u;
+  x ^= x * 0xc7afe638u;
+  x ^= x * 0x8d22f6e6u;
+  return x;
+}
+
+uint32_t reverse_bits(uint32_t x) {
+  x = ((x >> 1) & 0x55555555u) | ((x & 0x55555555u) << 1);
+  x = ((x >> 2) & 0x33333333u) | ((x & 0x33333333u) << 2);
+  x = ((x >> 4) & 0x0f0f0f0fu) | ((x & 0x0f0f0f0fu) << 4);
+  x = ((x >> 8) & 0x00ff00ffu) | ((x & 0x00ff00ffu) << 8);
+  return (x >> 16) | (x << 16);
+}
+
+// The largest divisor of n not above sqrt(n): the 2D strata a x b are as square as possible.
+uint32_t squarest_divisor(uint32_t n) {
+  uint32_t a = 1;
+  for (uint32_t d = 1; static_cast<uint64_t>(d) * d <= n; ++d)
+    if (n % d == 0) a = d;
+  return a;
+}
+
+}  // namespace
+
+uint32_t permutation_element(uint32_t i, uint32_t n, uint64_t seed) {
+  if (n <= 1) return 0;
+  // A bijection of [0, 2^k) built from invertible steps (xor with a constant, multiplication by an
+  // odd number and addition modulo 2^k, xor-shift right), then cycle walking until the image is
+  // below n (Kensler 2013, "Correlated Multi-Jittered Sampling", sec. 3, uses the same idea).
+  const int bits = std::bit_width(n - 1);
+  const uint32_t mask = bits >= 32 ? 0xffffffffu : (1u << bits) - 1u;
+  const int shift = std::max(1, bits / 2);
+  const uint32_t s0 = low32(seed), s1 = low32(seed >> 32);
+  const uint32_t m0 = low32(mix_bits(seed)) | 1u;
+  do {
+    i ^= s0;
+    i &= mask;
+    i = (i * m0) & mask;
+    i ^= i >> shift;
+    i = (i + s1) & mask;
+    i = (i * 0x2c1b3c6du) & mask;
+    i ^= i >> shift;
+    i = (i * 0x297a2d39u) & mask;
+    i ^= (i >> shift) ^ (s1 >> 7 & mask);
+  } while (i >= n);
+  return i;
+}
+
+uint32_t sobol_dim0(uint32_t index) { return reverse_bits(index); }
+
+uint32_t sobol_dim1(uint32_t index) {
+  // Generator matrix of the second Sobol dimension: the upper-triangular Pascal matrix mod 2, whose
+  // column j is v_j = v_{j-1} ^ (v_{j-1} >> 1) starting from the top bit.
+  uint32_t result = 0;
+  for (uint32_t v = 1u << 31; index != 0; index >>= 1, v ^= v >> 1)
+    if (index & 1u) result ^= v;
+  return result;
+}
+
+uint32_t owen_scramble(uint32_t x, uint32_t seed) {
+  return reverse_bits(laine_karras_permutation(reverse_bits(x), seed));
+}
+
+Sampler::Sampler(SamplerKind kind, uint32_t spp, uint64_t seed)
+    : kind_(kind), spp_(std::max(spp, 1u)), seed_(seed) {
+  strata_x_ = squarest_divisor(spp_);
+  strata_y_ = spp_ / strata_x_;
+}
+
+void Sampler::start_pixel_sample(uint32_t px, uint32_t py, uint32_t sample_index) {
+  px_ = px;
+  py_ = py;
+  sample_index_ = sample_index;
+  std::fill(std::begin(count_), std::end(count_), 0u);
+  stream_started_ = 0;
+}
+
+uint32_t Sampler::dimensions_used_total() const {
+  uint32_t total = 0;
+  for (uint32_t c : count_) total += c;
+  return total;
+}
+
+uint64_t Sampler::next_request(SampleUse use) {
+  const uint32_t count = count_[index(use)]++;
+  return hash_u64(px_, py_, seed_, static_cast<uint64_t>(use), count);
+}
+
+Pcg32& Sampler::random_stream(SampleUse use) {
+  const uint32_t bit = 1u << index(use);
+  Pcg32& rng = streams_[index(use)];
+  if (!(stream_started_ & bit)) {
+    rng = pixel_sample_rng(px_, py_, sample_index_, hash_u64(seed_, static_cast<uint64_t>(use)));
+    stream_started_ |= bit;
+  }
+  return rng;
+}
+
+float Sampler::get_1d(SampleUse use) {
+  switch (kind_) {
+    case SamplerKind::Random: {
+      ++count_[index(use)];
+      return random_stream(use).next_float();
+    }
+    case SamplerKind::Stratified: {
+      const uint64_t key = next_request(use);
+      const uint32_t block = sample_index_ / spp_;
+      const uint32_t stratum = permutation_element(sample_index_ % spp_, spp_, hash_u64(key, block));
+      const float jitter = bits_to_float(hash_u64(key, sample_index_, 0x1dull));
+      return std::min((static_cast<float>(stratum) + jitter) / static_cast<float>(spp_), kOneMinusEpsilon);
+    }
+    case SamplerKind::Sobol: {
+      const uint64_t key = next_request(use);
+      const uint32_t shuffled = owen_scramble(sample_index_, low32(key));
+      return fraction_to_float(owen_scramble(sobol_dim0(shuffled), low32(key >> 32)));
+    }
+  }
+  return 0.0f;
+}
+
+Vec2 Sampler::get_2d(SampleUse use) {
+  switch (kind_) {
+    case SamplerKind::Random: {
+      ++count_[index(use)];
+      Pcg32& rng = random_stream(use);
+      const float u0 = rng.next_float();
+      return Vec2(u0, rng.next_float());
+    }
+    case SamplerKind::Stratified: {
+      const uint64_t key = next_request(use);
+      const uint32_t block = sample_index_ / spp_;
+      const uint32_t stratum = permutation_element(sample_index_ % spp_, spp_, hash_u64(key, block));
+      const uint64_t jitter = hash_u64(key, sample_index_, 0x2dull);
+      const float sx = static_cast<float>(stratum % strata_x_), sy = static_cast<float>(stratum / strata_x_);
+      return Vec2(std::min((sx + bits_to_float(jitter)) / static_cast<float>(strata_x_), kOneMinusEpsilon),
+                  std::min((sy + bits_to_float(jitter >> 32)) / static_cast<float>(strata_y_), kOneMinusEpsilon));
+    }
+    case SamplerKind::Sobol: {
+      const uint64_t key = next_request(use);
+      const uint32_t shuffled = owen_scramble(sample_index_, low32(key));
+      const uint64_t seeds = mix_bits(key);
+      return Vec2(fraction_to_float(owen_scramble(sobol_dim0(shuffled), low32(key >> 32))),
+                  fraction_to_float(owen_scramble(sobol_dim1(shuffled), low32(seeds))));
+    }
+  }
+  return Vec2(0.0f);
+}
+
+std::optional<SamplerKind> parse_sampler_kind(std::string_view name) {
+  if (name == "random") return SamplerKind::Random;
+  if (name == "stratified") return SamplerKind::Stratified;
+  if (name == "sobol") return SamplerKind::Sobol;
+  return std::nullopt;
+}
+
+const char* sampler_kind_name(SamplerKind kind) {
+  switch (kind) {
+    case SamplerKind::Random: return "random";
+    case SamplerKind::Stratified: return "stratified";
+    case SamplerKind::Sobol: return "sobol";
+  }
+  return "unknown";
+}
+
+}  // namespace ris

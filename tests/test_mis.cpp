@@ -1,0 +1,128 @@
+// Tests for common/mis: the heuristics against their definitions (Veach 1997, ch. 9;
+// analytic-oracles.md A.11) and the edge cases of D.5.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <limits>
+#include <vector>
+
+#include "common/mis.hpp"
+#include "common/rng.hpp"
+
+using namespace ris;
+
+namespace {
+
+constexpr float kInf = std::numeric_limits<float>::infinity();
+const MisParams kAll[] = {{Heuristic::Balance}, {Heuristic::Power, 2.0f}, {Heuristic::Power, 3.5f},
+                          {Heuristic::Cutoff, 2.0f, 0.1f}, {Heuristic::Cutoff, 2.0f, 0.7f},
+                          {Heuristic::Maximum}};
+
+// The definitions in double precision, straight from Veach 1997, 9.2 (finite, non-zero q only).
+double reference_weight(const MisParams& p, int i, const std::vector<float>& q) {
+  double q_max = 0, sum = 0;
+  for (float v : q) q_max = std::max(q_max, double(v));
+  switch (p.heuristic) {
+    case Heuristic::Balance:
+      for (float v : q) sum += v;
+      return q[i] / sum;
+    case Heuristic::Power:
+      for (float v : q) sum += std::pow(double(v), double(p.beta));
+      return std::pow(double(q[i]), double(p.beta)) / sum;
+    case Heuristic::Cutoff:
+      if (q[i] < p.alpha * q_max) return 0;
+      for (float v : q)
+        if (v >= p.alpha * q_max) sum += v;
+      return q[i] / sum;
+    case Heuristic::Maximum: return q[i] == q_max ? 1.0 : 0.0;
+  }
+  return -1;
+}
+
+}  // namespace
+
+TEST_CASE("mis edge cases of D.5 for every heuristic", "[unit][stability]") {
+  struct Case { float f, g, w; };
+  const Case cases[] = {{0, 0, 0},      {kInf, 1, 1},        {1, kInf, 0},       {1e30f, 1, 1},
+                        {1, 1e30f, 0},  {1e-30f, 1e-30f, 0.5f}, {1e20f, 1e20f, 0.5f}, {kInf, kInf, 0.5f},
+                        {0, 1, 0},      {1, 0, 1},           {1e-45f, 1e-45f, 0.5f}, {3.4e38f, 3.4e38f, 0.5f}};
+  for (const MisParams& p : kAll)
+    for (const Case& c : cases) {
+      const float w = mis_weight_2(p, c.f, c.g);
+      INFO("heuristic " << heuristic_name(p.heuristic) << " f " << c.f << " g " << c.g);
+      REQUIRE(std::isfinite(w));
+      CHECK(w == Approx(c.w).margin(1e-6));
+    }
+  CHECK(power_heuristic(1e30f, 1, 2) == 1.0f);
+  CHECK(power_heuristic(1e20f, 1e20f, 2) == 0.5f);
+  CHECK(balance_heuristic(1e-30f, 1e-30f) == 0.5f);
+  CHECK(maximum_heuristic(2, 1) == 1.0f);
+  CHECK(cutoff_heuristic(1, 20, 0.1f) == 0.0f);
+  // A NaN or negative pdf is a caller bug: it must come out as NaN (to be counted), not be hidden.
+  CHECK(std::isnan(balance_heuristic(std::nanf(""), 1)));
+  CHECK(std::isnan(power_heuristic(1, -1, 2)));
+  CHECK(std::isnan(mis_weight_2({}, 1, std::nanf(""))));
+}
+
+TEST_CASE("mis weights sum to one over the strategies that can produce the sample", "[unit]") {
+  Pcg32 rng(7, 11);
+  for (int trial = 0; trial < 20000; ++trial) {
+    const int m = 1 + static_cast<int>(rng.next_bounded(5));
+    std::vector<float> q(m);
+    int producible = 0;
+    for (float& v : q) {
+      const uint32_t kind = rng.next_bounded(10);
+      if (kind == 0) v = 0;                     // strategy cannot produce the sample
+      else if (kind == 1) v = kInf;             // a delta strategy
+      else if (kind == 2) v = std::ldexp(1.0f, static_cast<int>(rng.next_bounded(250)) - 125);  // extreme
+      else v = rng.next_float() * 10;
+      producible += v > 0 ? 1 : 0;
+    }
+    for (const MisParams& p : kAll) {
+      double sum = 0;
+      for (int i = 0; i < m; ++i) {
+        const float w = mis_weight(p, i, q);
+        REQUIRE(std::isfinite(w));
+        REQUIRE(w >= 0.0f);
+        REQUIRE(w <= 1.0f);
+        if (q[i] == 0) REQUIRE(w == 0.0f);
+        sum += w;
+      }
+      INFO("heuristic " << heuristic_name(p.heuristic) << " strategies " << m);
+      REQUIRE(sum == Approx(producible > 0 ? 1.0 : 0.0).margin(2e-6));
+    }
+  }
+}
+
+TEST_CASE("each heuristic matches its definition", "[unit]") {
+  Pcg32 rng(3, 5);
+  for (int trial = 0; trial < 20000; ++trial) {
+    const int m = 1 + static_cast<int>(rng.next_bounded(4));
+    std::vector<float> q(m);
+    for (float& v : q) v = std::ldexp(0.5f + rng.next_float(), static_cast<int>(rng.next_bounded(20)) - 10);
+    for (const MisParams& p : kAll)
+      for (int i = 0; i < m; ++i) {
+        INFO("heuristic " << heuristic_name(p.heuristic) << " i " << i << " of " << m);
+        REQUIRE(mis_weight(p, i, q) == Approx(reference_weight(p, i, q)).epsilon(1e-5).margin(1e-7));
+      }
+  }
+  // Power with beta = 1 is the balance heuristic; cutoff with alpha = 0 too; cutoff at alpha = 1
+  // is the maximum heuristic (Veach 1997, 9.2.3).
+  const std::vector<float> q = {0.3f, 2.0f, 0.9f};
+  for (int i = 0; i < 3; ++i) {
+    const float balance = mis_weight({Heuristic::Balance}, i, q);
+    CHECK(mis_weight({Heuristic::Power, 1.0f}, i, q) == Approx(balance));
+    CHECK(mis_weight({Heuristic::Cutoff, 2.0f, 0.0f}, i, q) == Approx(balance));
+    CHECK(mis_weight({Heuristic::Cutoff, 2.0f, 1.0f}, i, q) == mis_weight({Heuristic::Maximum}, i, q));
+  }
+  CHECK(mis_weight_2({Heuristic::Power, 2.0f}, 1.0f, 2.0f) == Approx(0.2f));
+  CHECK(mis_weight_2({Heuristic::Balance}, 1.0f, 3.0f) == Approx(0.25f));
+  CHECK(std::isnan(mis_weight({}, 3, q)));  // strategy index out of range
+}
+
+TEST_CASE("heuristic names round trip", "[unit]") {
+  for (Heuristic h : {Heuristic::Balance, Heuristic::Power, Heuristic::Cutoff, Heuristic::Maximum})
+    CHECK(parse_heuristic(heuristic_name(h)) == h);
+  CHECK_FALSE(parse_heuristic("Power").has_value());
+  CHECK_FALSE(parse_heuristic("").has_value());
+}
