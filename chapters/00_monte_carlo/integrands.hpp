@@ -1,0 +1,121 @@
+// integrands: the functions of chapter 00, each with its exact integral, and the densities that
+// sample them (inverse-CDF warps, Box-Muller). The closed forms are derived in README.md.
+#pragma once
+
+#include <array>
+#include <cmath>
+
+#include "chapters/00_monte_carlo/estimators.hpp"
+
+namespace ris::ch00 {
+
+inline constexpr double kPi64 = 3.14159265358979323846;
+
+// --- [0, 1) and [a, b) ----------------------------------------------------------------------------
+inline Strategy<double> uniform_interval(double a, double b) {
+  return {[a, b](Pcg32& rng) { return a + (b - a) * rng.next_double(); },
+          [a, b](const double& x) { return (x >= a && x < b) ? 1 / (b - a) : 0.0; }};
+}
+
+// p(x) = 2x on [0, 1]: x = sqrt(1 - u) lies in (0, 1], so p(x) > 0 for every sample.
+inline Strategy<double> linear_ramp_pdf() {
+  return {[](Pcg32& rng) { return std::sqrt(1 - rng.next_double()); },
+          [](const double& x) { return (x >= 0 && x <= 1) ? 2 * x : 0.0; }};
+}
+
+// p(x) = 1.5 - x on [0, 1] (a pdf falling where x^2 rises): CDF 1.5x - x^2/2 = u.
+inline Strategy<double> falling_ramp_pdf() {
+  return {[](Pcg32& rng) { return (3 - std::sqrt(9 - 8 * rng.next_double())) / 2; },
+          [](const double& x) { return (x >= 0 && x <= 1) ? 1.5 - x : 0.0; }};
+}
+
+// p(x) = 2(1 + x)/3 on [0, 1], roughly proportional to e^x: CDF (2x + x^2)/3 = u.
+inline Strategy<double> rising_line_pdf() {
+  return {[](Pcg32& rng) { return std::sqrt(1 + 3 * rng.next_double()) - 1; },
+          [](const double& x) { return (x >= 0 && x <= 1) ? 2 * (1 + x) / 3 : 0.0; }};
+}
+
+// Pareto-like p(x) = a / (1 + x)^(a + 1) on [0, inf): x = (1 - u)^(-1/a) - 1.
+inline Strategy<double> pareto_pdf(double a) {
+  return {[a](Pcg32& rng) { return std::pow(1 - rng.next_double(), -1 / a) - 1; },
+          [a](const double& x) { return x >= 0 ? a / std::pow(1 + x, a + 1) : 0.0; }};
+}
+
+// --- the unit square and [-1, 1]^2 ----------------------------------------------------------------
+inline Strategy<glm::dvec2> uniform_rectangle(glm::dvec2 lo, glm::dvec2 hi) {
+  const double area = (hi.x - lo.x) * (hi.y - lo.y);
+  return {[lo, hi](Pcg32& rng) {
+            const double u = rng.next_double(), v = rng.next_double();
+            return glm::dvec2(lo.x + (hi.x - lo.x) * u, lo.y + (hi.y - lo.y) * v);
+          },
+          [lo, hi, area](const glm::dvec2& p) {
+            return (p.x >= lo.x && p.x < hi.x && p.y >= lo.y && p.y < hi.y) ? 1 / area : 0.0;
+          }};
+}
+
+// --- directions: the hemisphere around +z, pdfs per steradian (pdf_sa) ----------------------------
+// The cosine-power lobe p(w) = (m + 1)/(2 pi) cos^m(theta): cos(theta) = u^(1/(m+1)), phi = 2 pi v.
+// m = 0 is uniform on the hemisphere, m = 1 is cosine-weighted.
+inline Strategy<glm::dvec3> cosine_power_pdf_sa(double m) {
+  return {[m](Pcg32& rng) {
+            const double cos_t = std::pow(1 - rng.next_double(), 1 / (m + 1));
+            const double sin_t = std::sqrt(std::max(0.0, 1 - cos_t * cos_t));
+            const double phi = 2 * kPi64 * rng.next_double();
+            return glm::dvec3(sin_t * std::cos(phi), sin_t * std::sin(phi), cos_t);
+          },
+          [m](const glm::dvec3& w) {
+            return w.z > 0 ? (m + 1) / (2 * kPi64) * std::pow(w.z, m) : 0.0;
+          }};
+}
+
+// Uniform on the whole sphere, p = 1/(4 pi): half the directions miss the hemisphere.
+inline Strategy<glm::dvec3> uniform_sphere_pdf_sa() {
+  return {[](Pcg32& rng) {
+            const double z = 1 - 2 * rng.next_double();
+            const double r = std::sqrt(std::max(0.0, 1 - z * z));
+            const double phi = 2 * kPi64 * rng.next_double();
+            return glm::dvec3(r * std::cos(phi), r * std::sin(phi), z);
+          },
+          [](const glm::dvec3&) { return 1 / (4 * kPi64); }};
+}
+
+// --- the real line: mixtures of Gaussians ---------------------------------------------------------
+struct Gaussian {
+  double weight, mean, sigma;
+};
+
+inline double normal_density(double x, double mean, double sigma) {
+  const double t = (x - mean) / sigma;
+  return std::exp(-0.5 * t * t) / (sigma * std::sqrt(2 * kPi64));
+}
+
+// A two-component Gaussian mixture: a peak and a broad floor. It is its own pdf (weights sum to 1).
+using Mixture = std::array<Gaussian, 2>;
+
+inline double mixture_density(const Mixture& m, double x) {
+  return m[0].weight * normal_density(x, m[0].mean, m[0].sigma) +
+         m[1].weight * normal_density(x, m[1].mean, m[1].sigma);
+}
+
+// Choose a component by its weight, then Box-Muller: r = sqrt(-2 ln(1 - u)) with 1 - u in (0, 1].
+inline Strategy<double> mixture_pdf(const Mixture& m) {
+  return {[m](Pcg32& rng) {
+            const Gaussian& c = rng.next_double() < m[0].weight ? m[0] : m[1];
+            const double r = std::sqrt(-2 * std::log(1 - rng.next_double()));
+            return c.mean + c.sigma * r * std::cos(2 * kPi64 * rng.next_double());
+          },
+          [m](const double& x) { return mixture_density(m, x); }};
+}
+
+// integral of a(x) b(x) over the real line for two mixtures: the product of two normal densities
+// integrates to the normal density of the difference of their means, variance s_a^2 + s_b^2.
+inline double mixture_product_integral(const Mixture& a, const Mixture& b) {
+  double sum = 0;
+  for (const Gaussian& ga : a)
+    for (const Gaussian& gb : b)
+      sum += ga.weight * gb.weight *
+             normal_density(ga.mean, gb.mean, std::sqrt(ga.sigma * ga.sigma + gb.sigma * gb.sigma));
+  return sum;
+}
+
+}  // namespace ris::ch00
