@@ -1,0 +1,321 @@
+// Tests of chapter 00 (Monte Carlo integration): every estimator is unbiased, variances match their
+// closed forms, poor pdfs really are worse, stratification converges at n^-1.5 and random sampling
+// at n^-0.5, and the MIS weights and combinations behave as Veach 1997, ch. 9 says.
+// Statistical tolerances are z-tests on the estimators' own standard errors, with fixed seeds.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "chapters/00_monte_carlo/runner.hpp"
+#include "common/mis.hpp"
+
+using namespace ris;
+using namespace ris::ch00;
+
+namespace {
+
+const Experiment& experiment(const std::vector<Experiment>& list, const std::string& name) {
+  for (const Experiment& ex : list)
+    if (ex.name == name) return ex;
+  throw std::runtime_error("no experiment " + name);
+}
+
+const EstimatorCase& estimator(const Experiment& ex, const std::string& name) {
+  for (const EstimatorCase& c : ex.estimators)
+    if (c.name == name) return c;
+  throw std::runtime_error("no estimator " + name + " in " + ex.name);
+}
+
+// The variance of one sample of an estimator, and the standard error of that variance estimate:
+// Var[s^2] ~ (m4 - s^4) / N (the large-N sampling variance of the sample variance).
+struct VarianceEstimate {
+  double mean = 0, variance = 0, std_error = 0;
+};
+
+VarianceEstimate per_sample_variance(const Experiment& ex, const EstimatorCase& c, int units,
+                                     uint64_t seed) {
+  Pcg32 rng = estimator_rng(ex, c, seed);
+  const int unit = c.unit > 0 ? c.unit : 1;
+  std::vector<double> v(units);
+  double mean = 0;
+  for (double& x : v) {
+    x = c.estimate(rng, unit);
+    mean += x;
+  }
+  mean /= units;
+  double m2 = 0, m4 = 0;
+  for (double x : v) {
+    const double d = (x - mean) * (x - mean);
+    m2 += d;
+    m4 += d * d;
+  }
+  m2 /= units - 1;
+  m4 /= units;
+  // A unit of k samples has k times the per-sample variance of an estimator with k samples.
+  return {mean, m2 * unit, std::sqrt(std::max(0.0, m4 - m2 * m2) / units) * unit};
+}
+
+// Least-squares slope of log(y) over log(x).
+double log_log_slope(const std::vector<double>& x, const std::vector<double>& y) {
+  double sx = 0, sy = 0, sxx = 0, sxy = 0;
+  const double n = static_cast<double>(x.size());
+  for (size_t i = 0; i < x.size(); ++i) {
+    const double lx = std::log(x[i]), ly = std::log(y[i]);
+    sx += lx, sy += ly, sxx += lx * lx, sxy += lx * ly;
+  }
+  return (n * sxy - sx * sy) / (n * sxx - sx * sx);
+}
+
+// The exact variance of jittered stratification of e^x on [0,1] with n cells of width h = 1/n:
+// sum_j h^2 Var[e^(jh + hU)] = h^2 [(e^2h - 1)/(2h) - ((e^h - 1)/h)^2] sum_j e^(2jh).
+double stratified_exp_variance(int n) {
+  const double h = 1.0 / n;
+  const double cell = std::expm1(2 * h) / (2 * h) - std::pow(std::expm1(h) / h, 2);
+  const double sum = std::expm1(2.0) / std::expm1(2 * h);
+  return h * h * cell * sum;
+}
+
+}  // namespace
+
+TEST_CASE("every ch00 estimator is unbiased within 4 standard errors", "[analytic][exercise][ch00]") {
+  for (const Experiment& ex : make_experiments()) {
+    for (const EstimatorCase& c : ex.estimators) {
+      const Result r = run_estimator(ex, c, 1 << 16, 64, 7);
+      INFO(ex.name << " / " << c.name << ": estimate " << r.estimate << " exact " << r.exact
+                   << " std_error " << r.std_error);
+      CHECK(r.nonfinite == 0);
+      REQUIRE(r.std_error > 0);
+      CHECK(std::abs(r.estimate - r.exact) < 4 * r.std_error);
+      CHECK(r.samples >= (1 << 16) - 64);
+    }
+  }
+}
+
+TEST_CASE("per-sample variances match their closed forms", "[analytic][exercise][ch00]") {
+  int checked = 0;
+  for (const Experiment& ex : make_experiments()) {
+    for (const EstimatorCase& c : ex.estimators) {
+      if (!c.sigma2) continue;
+      const VarianceEstimate v = per_sample_variance(ex, c, 1 << 18, 11);
+      INFO(ex.name << " / " << c.name << ": variance " << v.variance << " +- " << v.std_error
+                   << ", closed form " << *c.sigma2);
+      CHECK(std::abs(v.variance - *c.sigma2) < 5 * v.std_error);
+      ++checked;
+    }
+  }
+  CHECK(checked >= 14);
+  // The example, spelled out: uniform sampling of x^2 on [0,1] has variance 4/45.
+  const auto list = make_experiments();
+  CHECK(*estimator(experiment(list, "quadratic"), "uniform").sigma2 == Approx(4.0 / 45));
+}
+
+TEST_CASE("importance sampling x squared with p equal 2x", "[analytic][exercise][ch00]") {
+  // f/p = x/2 with x ~ 2x: mean 1/3, variance E[x^2/4] - 1/9 = 1/8 - 1/9 = 1/72.
+  Integrand<double> f = [](const double& x) { return x * x; };
+  const Strategy<double> p = linear_ramp_pdf();
+  Pcg32 rng(3, 4);
+  const int kRuns = 4000, kN = 64;
+  double mean = 0, m2 = 0;
+  for (int k = 0; k < kRuns; ++k) {
+    const double v = importance_estimate(f, p, rng, kN);
+    const double d = v - mean;
+    mean += d / (k + 1);
+    m2 += d * (v - mean);
+  }
+  const double var = m2 / (kRuns - 1);
+  CHECK(std::abs(mean - 1.0 / 3) < 4 * std::sqrt(var / kRuns));
+  // Var[F_n] = (1/72)/n; the sample variance of 4000 near-normal values is good to ~2.2%.
+  CHECK(var * kN == Approx(1.0 / 72).epsilon(0.12));
+}
+
+TEST_CASE("a poor pdf has the larger variance", "[analytic][ch00]") {
+  const auto list = make_experiments();
+  auto larger = [&](const std::string& ex_name, const std::string& worse, const std::string& better) {
+    const Experiment& ex = experiment(list, ex_name);
+    const VarianceEstimate a = per_sample_variance(ex, estimator(ex, worse), 1 << 17, 5);
+    const VarianceEstimate b = per_sample_variance(ex, estimator(ex, better), 1 << 17, 5);
+    INFO(ex_name << ": " << worse << " " << a.variance << " vs " << better << " " << b.variance);
+    CHECK(a.variance - b.variance > 4 * std::hypot(a.std_error, b.std_error));
+  };
+  larger("quadratic", "importance_poor", "uniform");
+  larger("quadratic", "uniform", "importance_good");
+  larger("glossy_lobe", "uniform_sphere", "uniform_hemisphere");
+  larger("glossy_lobe", "uniform_hemisphere", "cosine");
+  larger("glossy_lobe", "cosine", "lobe_m26");
+  larger("glossy_lobe", "lobe_m26", "lobe_m16");
+  larger("infinite_domain", "pareto_a0.5", "pareto_a1");
+  larger("infinite_domain", "pareto_a1", "pareto_a1.5");
+  larger("two_peaks", "sample_h", "sample_g");
+}
+
+TEST_CASE("stratified variance of e to the x matches its closed form", "[analytic][exercise][ch00]") {
+  Integrand<double> f = [](const double& x) { return std::exp(x); };
+  Pcg32 rng(21, 22);
+  for (int n : {4, 16, 64, 256}) {
+    const int kRuns = 20000;
+    double mean = 0, m2 = 0;
+    for (int k = 0; k < kRuns; ++k) {
+      const double v = stratified_estimate_1d(f, 0, 1, rng, n);
+      const double d = v - mean;
+      mean += d / (k + 1);
+      m2 += d * (v - mean);
+    }
+    const double var = m2 / (kRuns - 1), exact = stratified_exp_variance(n);
+    INFO("n = " << n << ": variance " << var << ", closed form " << exact);
+    CHECK(std::abs(mean - (std::exp(1.0) - 1)) < 4 * std::sqrt(var / kRuns));
+    // The estimate is a sum of n independent cell terms, nearly normal: Var[s^2] = 2 s^4/(R - 1).
+    CHECK(std::abs(var - exact) < 5 * exact * std::sqrt(2.0 / (kRuns - 1)));
+  }
+}
+
+TEST_CASE("stratified error falls like n to the -1.5 and random like n to the -0.5", "[analytic][ch00]") {
+  // RMS error over repeated runs at n = 64 ... 4096, log-log slope fitted; the fit is repeated in
+  // independent groups, and the tolerance is the groups' own standard error of the mean slope.
+  Integrand<double> f = [](const double& x) { return std::exp(x); };
+  const Strategy<double> uniform = uniform_interval(0, 1);
+  const double exact = std::exp(1.0) - 1;
+  const std::vector<int> ns = {64, 128, 256, 512, 1024, 2048, 4096};
+  const int kGroups = 8, kRuns = 128;
+  std::vector<double> slope_strat, slope_rand;
+  for (int g = 0; g < kGroups; ++g) {
+    Pcg32 rng(100 + g, 7);
+    std::vector<double> x, e_strat, e_rand;
+    for (int n : ns) {
+      double s2 = 0, r2 = 0;
+      for (int k = 0; k < kRuns; ++k) {
+        s2 += sqr(stratified_estimate_1d(f, 0, 1, rng, n) - exact);
+        r2 += sqr(importance_estimate(f, uniform, rng, n) - exact);
+      }
+      x.push_back(n);
+      e_strat.push_back(std::sqrt(s2 / kRuns));
+      e_rand.push_back(std::sqrt(r2 / kRuns));
+    }
+    slope_strat.push_back(log_log_slope(x, e_strat));
+    slope_rand.push_back(log_log_slope(x, e_rand));
+  }
+  auto mean_and_se = [](const std::vector<double>& s) {
+    double m = 0, v = 0;
+    for (double a : s) m += a;
+    m /= s.size();
+    for (double a : s) v += sqr(a - m);
+    return std::pair(m, std::sqrt(v / (s.size() - 1) / s.size()));
+  };
+  // The slope the closed form predicts over the same n (-1.5 up to O(1/n) terms).
+  std::vector<double> x(ns.begin(), ns.end()), rmse_exact;
+  for (int n : ns) rmse_exact.push_back(std::sqrt(stratified_exp_variance(n)));
+  const double predicted = log_log_slope(x, rmse_exact);
+  CHECK(predicted == Approx(-1.5).margin(0.005));
+
+  const auto [ms, ses] = mean_and_se(slope_strat);
+  const auto [mr, ser] = mean_and_se(slope_rand);
+  INFO("stratified slope " << ms << " +- " << ses << " (predicted " << predicted << "), random "
+                           << mr << " +- " << ser);
+  CHECK(std::abs(ms - predicted) < 5 * ses);
+  CHECK(std::abs(mr + 0.5) < 5 * ser);
+  CHECK(ms < mr - 0.9);
+}
+
+TEST_CASE("chapter MIS weights agree with common mis and sum to one", "[unit][exercise][ch00]") {
+  Pcg32 rng(9, 9);
+  std::vector<MisParams> rules = {{Heuristic::Balance}, {Heuristic::Power, 2.0f},
+                                  {Heuristic::Power, 3.0f}, {Heuristic::Cutoff, 2.0f, 0.1f},
+                                  {Heuristic::Cutoff, 2.0f, 0.3f}, {Heuristic::Maximum}};
+  for (int trial = 0; trial < 2000; ++trial) {
+    const int m = 2 + trial % 3;
+    std::vector<double> q(m);
+    std::vector<float> qf(m);
+    for (int k = 0; k < m; ++k) {
+      // Magnitudes over many decades, and some strategies that cannot produce the sample.
+      q[k] = (rng.next_u32() % 7 == 0) ? 0.0 : std::exp(20 * (rng.next_double() - 0.5));
+      qf[k] = static_cast<float>(q[k]);
+      q[k] = qf[k];
+    }
+    if (std::all_of(q.begin(), q.end(), [](double v) { return v == 0; })) continue;
+    for (const MisParams& rule : rules) {
+      double sum = 0;
+      for (int i = 0; i < m; ++i) {
+        const double w = ch00::mis_weight(rule, i, q);
+        INFO("heuristic " << heuristic_name(rule.heuristic) << " i " << i << " q " << q[i]);
+        REQUIRE(std::isfinite(w));
+        CHECK(w >= 0);
+        if (q[i] == 0) CHECK(w == 0);
+        CHECK(w == Approx(ris::mis_weight(rule, i, qf)).margin(2e-6));
+        sum += w;
+      }
+      CHECK(sum == Approx(1.0).epsilon(1e-12));
+    }
+  }
+}
+
+TEST_CASE("MIS beats both strategies and balance is best in the one-sample model", "[analytic][exercise][ch00]") {
+  const auto list = make_experiments();
+  const Experiment& multi = experiment(list, "two_peaks");
+  const Experiment& one = experiment(list, "two_peaks_one_sample");
+  const int kUnits = 1 << 17;
+  const VarianceEstimate g = per_sample_variance(multi, estimator(multi, "sample_g"), kUnits, 3);
+  const VarianceEstimate h = per_sample_variance(multi, estimator(multi, "sample_h"), kUnits, 3);
+  const VarianceEstimate bal = per_sample_variance(multi, estimator(multi, "mis_balance"), kUnits, 3);
+  INFO("per sample: g " << g.variance << ", h " << h.variance << ", balance " << bal.variance);
+  CHECK(std::abs(bal.mean - multi.exact) < 4 * std::sqrt(bal.variance / 2 / kUnits));
+  CHECK(g.variance - bal.variance > 4 * std::hypot(g.std_error, bal.std_error));
+  CHECK(h.variance - bal.variance > 4 * std::hypot(h.std_error, bal.std_error));
+
+  // Veach 1997, Theorem 9.2: Var[balance] - Var[other] <= (1/min n_i - 1/sum n_i) mu^2 for one unit
+  // (n_i = 1): mu^2 / 2. Per sample (two per unit) that is mu^2.
+  const double bound = multi.exact * multi.exact;
+  for (const EstimatorCase& c : multi.estimators) {
+    if (c.unit != 2 || c.name == "mis_balance") continue;
+    const VarianceEstimate o = per_sample_variance(multi, c, kUnits, 3);
+    INFO(c.name << " " << o.variance << " vs balance " << bal.variance);
+    CHECK(bal.variance - o.variance < bound + 4 * std::hypot(bal.std_error, o.std_error));
+  }
+  // Veach 1997, Theorem 9.5: in the one-sample model the balance heuristic has the least variance.
+  const VarianceEstimate bal1 = per_sample_variance(one, estimator(one, "mis1_balance"), kUnits, 4);
+  for (const EstimatorCase& c : one.estimators) {
+    if (c.name == "mis1_balance") continue;
+    const VarianceEstimate o = per_sample_variance(one, c, kUnits, 4);
+    INFO(c.name << " " << o.variance << " vs balance " << bal1.variance);
+    CHECK(bal1.variance - o.variance < 4 * std::hypot(bal1.std_error, o.std_error));
+  }
+}
+
+TEST_CASE("the ch00 table is a pure function of the seed", "[unit][ch00]") {
+  const auto list = make_experiments();
+  for (const Experiment& ex : list) {
+    const EstimatorCase& c = ex.estimators.back();
+    const Result a = run_estimator(ex, c, 4096, 16, 5), b = run_estimator(ex, c, 4096, 16, 5);
+    const Result d = run_estimator(ex, c, 4096, 16, 6);
+    CHECK(a.estimate == b.estimate);
+    CHECK(a.std_error == b.std_error);
+    CHECK(a.estimate != d.estimate);
+  }
+}
+
+TEST_CASE("ch00_monte_carlo writes the stats JSON and rejects bad options", "[unit][ch00]") {
+  const std::string bin = std::string(RIS_BIN_DIR) + "/ch00_monte_carlo";
+  const std::string stats = std::string(RIS_TEST_OUTPUT_DIR) + "/ch00_stats.json";
+  std::remove(stats.c_str());
+  const std::string run = bin + " --experiment quadratic --samples 4096 --seed 3 --stats " + stats +
+                          " > " + RIS_TEST_OUTPUT_DIR + "/ch00_table.txt";
+  REQUIRE(std::system(run.c_str()) == 0);
+  std::ifstream in(stats);
+  REQUIRE(in);
+  std::stringstream text;
+  text << in.rdbuf();
+  for (const char* key : {"\"experiments\"", "\"name\": \"quadratic\"", "\"estimator\": \"uniform\"",
+                          "\"exact\"", "\"estimate\"", "\"std_error\"", "\"variance\"",
+                          "\"samples\": 4096", "\"seconds\"", "\"efficiency\""})
+    CHECK(text.str().find(key) != std::string::npos);
+  const std::string bad = bin + " --experiment nonsense 2> /dev/null";
+  const int status = std::system(bad.c_str());
+  CHECK(WIFEXITED(status));
+  CHECK(WEXITSTATUS(status) == 2);
+  const std::string bad_samples = bin + " --samples 0 2> /dev/null";
+  CHECK(WEXITSTATUS(std::system(bad_samples.c_str())) == 2);
+}

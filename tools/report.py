@@ -1,0 +1,107 @@
+"""report: writes out/report/index.html from the runs that showcase.py made.
+
+One section per chapter, with element id = the chapter id (e.g. "ch00_monte_carlo"). A chapter gets
+the generic section (what it shows, a table of its runs, their images) unless its entry names a
+module tools/report_<name>.py with a function section(chapter, runs, out_dir) -> HTML string, which
+then writes its own figures and tables. All paths in the page are relative to out/report/, so the
+directory can be moved or archived as a whole.
+"""
+
+import html
+import importlib
+import os
+
+STYLE = """
+body { font-family: sans-serif; max-width: 72em; margin: 2em auto; padding: 0 1em; color: #222; }
+h1 { border-bottom: 2px solid #444; } h2 { border-bottom: 1px solid #aaa; margin-top: 2em; }
+table { border-collapse: collapse; margin: 1em 0; font-size: 0.9em; }
+th, td { border: 1px solid #ccc; padding: 0.2em 0.5em; text-align: right; }
+th { background: #eee; } td.text { text-align: left; }
+tr.best td { background: #e6f4e6; font-weight: bold; }
+img { max-width: 100%; border: 1px solid #ddd; margin: 0.5em 0; }
+.error { color: #a00; } .note { color: #555; font-size: 0.9em; }
+nav a { margin-right: 1em; }
+"""
+
+
+def esc(text):
+    return html.escape(str(text))
+
+
+def fmt(value, digits=4):
+    """A number for a table: None and non-numbers as a dash, floats with `digits` significant."""
+    if value is None:
+        return "-"
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        return esc(value)
+    if isinstance(value, int):
+        return str(value)
+    return f"{value:.{digits}g}"
+
+
+def table(header, rows, classes=None, text_columns=()):
+    """An HTML table. rows: lists of cells (already formatted strings); classes: a class per row."""
+    out = ["<table>", "<tr>" + "".join(f"<th>{esc(h)}</th>" for h in header) + "</tr>"]
+    for i, row in enumerate(rows):
+        cls = f' class="{classes[i]}"' if classes and classes[i] else ""
+        cells = "".join(
+            f'<td class="text">{c}</td>' if j in text_columns else f"<td>{c}</td>" for j, c in enumerate(row)
+        )
+        out.append(f"<tr{cls}>{cells}</tr>")
+    out.append("</table>")
+    return "\n".join(out)
+
+
+def image(path, out_dir, alt):
+    rel = os.path.relpath(path, out_dir)
+    return f'<figure><img src="{esc(rel)}" alt="{esc(alt)}"><figcaption class="note">{esc(alt)}</figcaption></figure>'
+
+
+def generic_section(chapter, runs, out_dir):
+    """Runs of a rendering chapter: the stats of each run, and its images."""
+    rows, images = [], []
+    for run in runs:
+        s = run.stats or {}
+        rows.append([esc(run.name), esc(run.scene or "-"), fmt(s.get("spp")), fmt(s.get("seconds")),
+                     fmt(s.get("mrays_per_second")), fmt(s.get("nonfinite_samples")),
+                     esc(", ".join(s.get("effects", []))), fmt((s.get("error") or {}).get("rmse"))])
+        for path in run.images:
+            images.append(image(path, out_dir, f"{chapter.binary} {run.name}"))
+    parts = [table(["run", "scene", "spp", "seconds", "Mrays/s", "non-finite", "effects", "rmse"], rows,
+                   text_columns=(0, 1, 6))]
+    parts += images
+    return "\n".join(parts)
+
+
+def chapter_section(chapter, runs, out_dir):
+    head = f'<section id="{esc(chapter.id)}">\n<h2>{esc(chapter.title)}</h2>\n<p>{esc(chapter.what)}</p>'
+    failed = [r for r in runs if r.error]
+    body = []
+    if not runs:
+        body.append('<p class="error">not run: the binary was not built</p>')
+    for r in failed:
+        body.append(f'<p class="error">run {esc(r.name)} failed: {esc(r.error)}</p>')
+    good = [r for r in runs if not r.error]
+    if good:
+        if chapter.report:
+            module = importlib.import_module(f"report_{chapter.report}")
+            body.append(module.section(chapter, good, out_dir))
+        else:
+            body.append(generic_section(chapter, good, out_dir))
+    return head + "\n" + "\n".join(body) + "\n</section>"
+
+
+def write_index(chapters_and_runs, out_dir, title="ris: the showcase"):
+    """chapters_and_runs: [(chapter, [runs])]. Writes out_dir/index.html and returns its path."""
+    os.makedirs(out_dir, exist_ok=True)
+    nav = " ".join(f'<a href="#{esc(c.id)}">{esc(c.id)}</a>' for c, _ in chapters_and_runs)
+    sections = [chapter_section(c, runs, out_dir) for c, runs in chapters_and_runs]
+    page = (f"<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>{esc(title)}</title>"
+            f"<style>{STYLE}</style></head>\n<body>\n<h1>{esc(title)}</h1>\n<nav>{nav}</nav>\n"
+            + "\n".join(sections) + "\n</body></html>\n")
+    path = os.path.join(out_dir, "index.html")
+    tmp = path + ".tmp"
+    with open(tmp, "w", encoding="utf-8") as f:
+        f.write(page)
+    os.replace(tmp, path)
+    return path

@@ -1,0 +1,147 @@
+"""report_ch00: the chapter 00 section of the report (called by report.py).
+
+From the runs of ch00_monte_carlo at several sample counts it draws, per experiment, the standard
+error against samples and against time (log-log, with a 1/sqrt(N) guide line), and writes the
+estimator table, the efficiency table and "what accuracy costs in time": the fitted convergence
+slope of every estimator, the time it needs to halve its error, and the most efficient estimator.
+"""
+
+import math
+import os
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+from report import esc, fmt, image, table  # noqa: E402
+
+WHAT_TO_LOOK_AT = """
+<p>What to look at. <b>z</b> = (estimate - exact) / std_error stays within a few units: every estimator
+is unbiased. The measured variance per sample matches its closed form where one exists. The poor pdf
+(<code>importance_poor</code>, <code>pareto_a0.5</code>, <code>uniform_sphere</code>) costs variance that no
+amount of speed buys back. Random sampling converges like N<sup>-1/2</sup> (slope -0.5, parallel to the
+guide line); stratified sampling of a smooth 1D integrand like N<sup>-3/2</sup>, of a smooth 2D one like
+N<sup>-1</sup>, and of the disc's edge like N<sup>-3/4</sup>. The two-peak integral is where one strategy
+alone fails on the other's peak; MIS with any heuristic removes most of that variance, the balance
+heuristic most of all here (it is optimal in the one-sample model, Veach 1997, Theorem 9.5).</p>
+<p class="note">std_error comes from independent units: single samples for plain and importance
+sampling, one sample per strategy for multi-sample MIS, and batches of samples/64 samples for
+stratified patterns. Times are wall clock on this machine and vary from run to run; estimates are a
+pure function of the seed.</p>
+"""
+
+
+def group(rows):
+    """{experiment: {estimator: [rows sorted by samples]}} from the runs' "experiments" lists."""
+    out = {}
+    for row in rows:
+        out.setdefault(row["name"], {}).setdefault(row["estimator"], []).append(row)
+    for estimators in out.values():
+        for series in estimators.values():
+            series.sort(key=lambda r: r["samples"])
+    return out
+
+
+def slope(xs, ys):
+    """Least-squares slope of log y over log x; None with fewer than two usable points."""
+    pts = [(math.log(x), math.log(y)) for x, y in zip(xs, ys) if x and y and x > 0 and y > 0]
+    if len(pts) < 2:
+        return None
+    mx = sum(p[0] for p in pts) / len(pts)
+    my = sum(p[1] for p in pts) / len(pts)
+    sxx = sum((p[0] - mx) ** 2 for p in pts)
+    return sum((p[0] - mx) * (p[1] - my) for p in pts) / sxx if sxx > 0 else None
+
+
+def plot_grid(groups, x_key, xlabel, path):
+    names = list(groups)
+    cols = 2
+    rows = (len(names) + cols - 1) // cols
+    fig, axes = plt.subplots(rows, cols, figsize=(11, 3.6 * rows), squeeze=False)
+    for ax, name in zip(axes.flat, names):
+        xs_all = []
+        for est, series in groups[name].items():
+            xs = [r[x_key] for r in series if r[x_key] and r["std_error"]]
+            ys = [r["std_error"] for r in series if r[x_key] and r["std_error"]]
+            if xs:
+                ax.loglog(xs, ys, "o-", ms=3, label=est)
+                xs_all += xs
+        if xs_all:
+            # The 1/sqrt guide, through the geometric mean of the first points.
+            x0 = min(xs_all)
+            firsts = [s[0]["std_error"] for s in groups[name].values() if s[0]["std_error"]]
+            y0 = math.exp(sum(math.log(v) for v in firsts) / len(firsts))
+            gx = [x0, max(xs_all)]
+            ax.loglog(gx, [y0 * (x / x0) ** -0.5 for x in gx], "k--", lw=1, label="1/sqrt guide")
+        ax.set_title(name, fontsize=10)
+        ax.set_xlabel(xlabel)
+        ax.set_ylabel("standard error")
+        ax.grid(True, which="both", alpha=0.3)
+        ax.legend(fontsize=6)
+    for ax in list(axes.flat)[len(names):]:
+        ax.axis("off")
+    fig.tight_layout()
+    fig.savefig(path, dpi=90)
+    plt.close(fig)
+
+
+def section(chapter, runs, out_dir):
+    rows = [row for run in runs for row in (run.stats or {}).get("experiments", [])]
+    if not rows:
+        return '<p class="error">no experiments in the stats</p>'
+    groups = group(rows)
+    fig_dir = os.path.join(out_dir, chapter.id)
+    os.makedirs(fig_dir, exist_ok=True)
+    p_samples = os.path.join(fig_dir, "error_vs_samples.png")
+    p_time = os.path.join(fig_dir, "error_vs_time.png")
+    plot_grid(groups, "samples", "samples", p_samples)
+    plot_grid(groups, "seconds", "seconds", p_time)
+
+    # The estimator table and the efficiency table, at the largest sample count.
+    est_rows, eff_rows, eff_classes, cost_rows, cost_classes, summary = [], [], [], [], [], []
+    for name, estimators in groups.items():
+        last = {est: series[-1] for est, series in estimators.items()}
+        finite = [r for r in last.values() if r["efficiency"]]
+        best = max(finite, key=lambda r: r["efficiency"]) if finite else None
+        for est, r in last.items():
+            z = (r["estimate"] - r["exact"]) / r["std_error"] if r["std_error"] else None
+            est_rows.append([esc(name), esc(est), esc(r.get("note", "")), fmt(r["exact"], 8),
+                             fmt(r["estimate"], 8), fmt(r["std_error"], 3), fmt(z, 2),
+                             fmt(r["variance_per_sample"]), fmt(r.get("variance_per_sample_exact")),
+                             fmt(r["samples"])])
+            rel = r["efficiency"] / best["efficiency"] if best and r["efficiency"] else None
+            eff_rows.append([esc(name), esc(est), fmt(r["variance"], 3), fmt(r["seconds"], 3),
+                             fmt(r["efficiency"], 3), fmt(rel, 3)])
+            eff_classes.append("best" if r is best else "")
+            series = estimators[est]
+            s = slope([x["samples"] for x in series], [x["std_error"] for x in series])
+            # Error ~ N^s at a fixed cost per sample: half the error needs 2^(1/|s|) times the samples.
+            factor = 2 ** (1 / -s) if s is not None and s < 0 else None
+            cost_rows.append([esc(name), esc(est), fmt(s, 3), fmt(r["std_error"], 3), fmt(r["seconds"], 3),
+                              fmt(factor, 3), fmt(r["seconds"] * factor if factor else None, 3)])
+            cost_classes.append("best" if r is best else "")
+        if best:
+            summary.append([esc(name), esc(best["estimator"]), esc(best.get("note", "")),
+                            fmt(best["efficiency"], 3)])
+    parts = [
+        WHAT_TO_LOOK_AT,
+        "<h3>Estimators</h3>",
+        table(["experiment", "estimator", "what", "exact", "estimate", "std_error", "z", "variance/sample",
+               "closed form", "samples"], est_rows, text_columns=(0, 1, 2)),
+        "<h3>Error against samples and against time</h3>",
+        image(p_samples, out_dir, "standard error vs samples, log-log, dashed: 1/sqrt(N)"),
+        image(p_time, out_dir, "standard error vs seconds, log-log, dashed: 1/sqrt(N)"),
+        "<h3>Efficiency = 1 / (variance x seconds)</h3>",
+        table(["experiment", "estimator", "variance", "seconds", "efficiency", "relative to best"],
+              eff_rows, eff_classes, text_columns=(0, 1)),
+        "<h3>What accuracy costs in time</h3>",
+        "<p>The slope is fitted to log std_error over log samples across the runs. Halving the error "
+        "takes 2<sup>1/|slope|</sup> times the samples (4x at slope -0.5, 1.59x at -1.5), hence that "
+        "factor times the time.</p>",
+        table(["experiment", "estimator", "slope", "std_error", "seconds", "samples x to halve",
+               "seconds to halve"], cost_rows, cost_classes, text_columns=(0, 1)),
+        "<h3>Most efficient estimator per experiment</h3>",
+        table(["experiment", "estimator", "what", "efficiency"], summary, text_columns=(0, 1, 2)),
+    ]
+    return "\n".join(parts)

@@ -1,0 +1,153 @@
+#!/usr/bin/env python3
+"""showcase: runs every chapter at preview quality and writes out/report/index.html.
+
+    python3 tools/showcase.py --bin build/bin --out out [--only ch00_monte_carlo ...]
+
+A chapter plugs in by adding one entry to CHAPTERS below: its binary, its runs (arguments, scene,
+which images to write) and, if the generic section (a table of the runs' stats and their images) is
+not enough, the name of a module tools/report_<name>.py that draws its figures. Each run writes its
+stats JSON (and images) under out/report/<chapter id>/, so the page only uses relative paths.
+A chapter whose binary is missing, or a run that fails, is reported in its section; the others run.
+"""
+
+import argparse
+import dataclasses
+import json
+import os
+import subprocess
+import sys
+import time
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.dirname(HERE)
+
+
+def ensure_matplotlib():
+    """The plots need Debian's python3-matplotlib; a python3 earlier on PATH (pyenv, venv) may lack
+    it, so re-run under /usr/bin/python3 when that one has it."""
+    try:
+        import matplotlib  # noqa: F401
+        return
+    except ImportError:
+        pass
+    system = "/usr/bin/python3"
+    if os.path.realpath(sys.executable) != os.path.realpath(system) and os.path.exists(system):
+        os.execv(system, [system] + sys.argv)
+    sys.exit("showcase: error: matplotlib is missing (Debian: apt-get install python3-matplotlib)")
+
+
+@dataclasses.dataclass
+class Run:
+    name: str                       # file stem of this run's outputs, unique within the chapter
+    args: list = dataclasses.field(default_factory=list)
+    scene: str = None               # relative to the repository root; passed last
+    images: list = dataclasses.field(default_factory=list)  # extensions for --out, e.g. ["png"]
+
+
+@dataclasses.dataclass
+class Chapter:
+    id: str                         # the section's element id and the binary's name
+    title: str
+    what: str                       # what the chapter shows, one paragraph
+    runs: list
+    report: str = None              # tools/report_<report>.py draws the section, else generic
+
+    @property
+    def binary(self):
+        return self.id
+
+
+# ch00 runs the whole table at several sample counts: the report plots error against samples and
+# against time, and fits the convergence slope of every estimator.
+CH00_SAMPLES = [1 << 10, 1 << 12, 1 << 14, 1 << 16, 1 << 18]
+
+CHAPTERS = [
+    Chapter(
+        id="ch00_monte_carlo",
+        title="Chapter 00: Monte Carlo integration",
+        what=("Estimators of integrals with exact values: uniform sampling, importance sampling with a "
+              "good and a poor pdf, stratified against random samples, and two peaks combined by "
+              "multiple importance sampling with the balance, power, cutoff and maximum heuristics. "
+              "Every estimator is measured in error and in time; efficiency = 1 / (variance x seconds)."),
+        runs=[Run(f"samples_{n}", ["--samples", str(n), "--seed", "1"]) for n in CH00_SAMPLES],
+        report="ch00",
+    ),
+]
+
+
+@dataclasses.dataclass
+class RunResult:
+    name: str
+    scene: str
+    stats: dict = None
+    images: list = dataclasses.field(default_factory=list)
+    stdout: str = ""
+    error: str = None
+    seconds: float = 0.0
+
+
+def run_one(chapter, run, bin_dir, chapter_dir):
+    exe = os.path.join(bin_dir, chapter.binary)
+    stats_path = os.path.join(chapter_dir, run.name + ".json")
+    cmd = [exe] + list(run.args) + ["--stats", stats_path]
+    images = []
+    for ext in run.images:
+        images.append(os.path.join(chapter_dir, f"{run.name}.{ext}"))
+        cmd += ["--out", images[-1]]
+    if run.scene:
+        cmd.append(os.path.join(ROOT, run.scene))
+    result = RunResult(run.name, run.scene, images=images)
+    start = time.monotonic()
+    try:
+        proc = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True, timeout=600)
+    except (OSError, subprocess.TimeoutExpired) as e:
+        result.error = str(e)
+        return result
+    result.seconds = time.monotonic() - start
+    result.stdout = proc.stdout
+    if proc.returncode != 0:
+        result.error = f"exit status {proc.returncode}: {proc.stderr.strip()[-500:]}"
+        return result
+    try:
+        with open(stats_path, encoding="utf-8") as f:
+            result.stats = json.load(f)
+    except (OSError, ValueError) as e:
+        result.error = f"no readable stats: {e}"
+    return result
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--bin", required=True, help="directory of the chapter binaries")
+    parser.add_argument("--out", required=True, help="output directory; the report goes to OUT/report")
+    parser.add_argument("--only", nargs="*", default=None, help="chapter ids to run (default: all)")
+    args = parser.parse_args()
+    ensure_matplotlib()
+    sys.path.insert(0, HERE)
+    import report
+
+    report_dir = os.path.join(os.path.abspath(args.out), "report")
+    done = []
+    for chapter in CHAPTERS:
+        if args.only and chapter.id not in args.only:
+            continue
+        chapter_dir = os.path.join(report_dir, chapter.id)
+        os.makedirs(chapter_dir, exist_ok=True)
+        runs = []
+        if os.access(os.path.join(args.bin, chapter.binary), os.X_OK):
+            for run in chapter.runs:
+                r = run_one(chapter, run, args.bin, chapter_dir)
+                status = "failed: " + r.error if r.error else f"{r.seconds:.2f} s"
+                print(f"showcase: {chapter.id} {run.name}: {status}", file=sys.stderr)
+                runs.append(r)
+        else:
+            print(f"showcase: {chapter.id}: no binary in {args.bin}, skipped", file=sys.stderr)
+        done.append((chapter, runs))
+    path = report.write_index(done, report_dir)
+    print(f"showcase: wrote {path}", file=sys.stderr)
+    failed = sum(1 for _, runs in done for r in runs if r.error)
+    return 1 if failed else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
