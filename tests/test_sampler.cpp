@@ -17,27 +17,25 @@ constexpr SamplerKind kKinds[] = {SamplerKind::Random, SamplerKind::Stratified, 
 constexpr SampleUse kUses[] = {SampleUse::Pixel, SampleUse::Lens, SampleUse::Time, SampleUse::LightSelect,
                                SampleUse::Light, SampleUse::Bsdf, SampleUse::Roulette, SampleUse::Other};
 
-// The 2D points of one request (use, count) over sample indices [first, first + n) of one pixel.
+// The values of one request (use, count) over sample indices [first, first + n) of one pixel;
+// draw(s) makes one request of the wanted use and dimensionality.
+template <typename Draw>
+auto request_values(Sampler& s, uint32_t px, uint32_t py, uint32_t count, uint32_t first, uint32_t n, Draw draw) {
+  std::vector<decltype(draw(s))> values;
+  for (uint32_t i = first; i < first + n; ++i) {
+    s.start_pixel_sample(px, py, i);
+    for (uint32_t c = 0; c < count; ++c) draw(s);
+    values.push_back(draw(s));
+  }
+  return values;
+}
 std::vector<Vec2> points_2d(Sampler& s, uint32_t px, uint32_t py, SampleUse use, uint32_t count,
                             uint32_t first, uint32_t n) {
-  std::vector<Vec2> pts;
-  for (uint32_t i = first; i < first + n; ++i) {
-    s.start_pixel_sample(px, py, i);
-    for (uint32_t c = 0; c < count; ++c) s.get_2d(use);
-    pts.push_back(s.get_2d(use));
-  }
-  return pts;
+  return request_values(s, px, py, count, first, n, [use](Sampler& t) { return t.get_2d(use); });
 }
-
 std::vector<float> points_1d(Sampler& s, uint32_t px, uint32_t py, SampleUse use, uint32_t count,
                              uint32_t first, uint32_t n) {
-  std::vector<float> pts;
-  for (uint32_t i = first; i < first + n; ++i) {
-    s.start_pixel_sample(px, py, i);
-    for (uint32_t c = 0; c < count; ++c) s.get_1d(use);
-    pts.push_back(s.get_1d(use));
-  }
-  return pts;
+  return request_values(s, px, py, count, first, n, [use](Sampler& t) { return t.get_1d(use); });
 }
 
 // True when every cell of an nx x ny grid holds exactly one of the points.
