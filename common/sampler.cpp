@@ -10,6 +10,10 @@ namespace ris {
 
 namespace {
 
+// Odd constants that separate the hashes of one request (strata permutation, jitter).
+constexpr uint64_t kBlockSalt = 0xbf58476d1ce4e5b9ull;
+constexpr uint64_t kJitterSalt = 0x94d049bb133111ebull;
+
 // The lower 32 bits of a 64-bit hash.
 uint32_t low32(uint64_t v) { return static_cast<uint32_t>(v); }
 
@@ -46,6 +50,19 @@ uint32_t squarest_divisor(uint32_t n) {
 
 }  // namespace
 
+namespace {
+
+// The stratum of sample `index` in the request `key`: sample index % spp permuted by a hash of the
+// request and of the block index / spp, so every block of spp samples visits every stratum once.
+uint32_t stratum_of(uint64_t key, uint32_t index, uint32_t spp) {
+  return permutation_element(index % spp, spp, mix_bits(key ^ (static_cast<uint64_t>(index / spp) * kBlockSalt)));
+}
+
+// 64 random bits for the jitter inside the stratum.
+uint64_t jitter_bits(uint64_t key, uint32_t index) { return mix_bits(key + (index + 1ull) * kJitterSalt); }
+
+}  // namespace
+
 uint32_t permutation_element(uint32_t i, uint32_t n, uint64_t seed) {
   if (n <= 1) return 0;
   // A bijection of [0, 2^k) built from invertible steps (xor with a constant, multiplication by an
@@ -72,13 +89,34 @@ uint32_t permutation_element(uint32_t i, uint32_t n, uint64_t seed) {
 
 uint32_t sobol_dim0(uint32_t index) { return reverse_bits(index); }
 
+namespace {
+
+// Column j of the generator matrix of the second Sobol dimension: the upper-triangular Pascal
+// matrix mod 2, v_0 = 2^31 and v_j = v_{j-1} ^ (v_{j-1} >> 1).
+constexpr uint32_t sobol_dim1_column(int j) {
+  uint32_t v = 1u << 31;
+  for (int k = 0; k < j; ++k) v ^= v >> 1;
+  return v;
+}
+
+// The matrix-vector product one byte of the index at a time: table[b][x] = XOR of the columns
+// 8b + i over the set bits i of x.
+struct SobolDim1Tables {
+  uint32_t table[4][256] = {};
+  constexpr SobolDim1Tables() {
+    for (int b = 0; b < 4; ++b)
+      for (int x = 0; x < 256; ++x)
+        for (int i = 0; i < 8; ++i)
+          if (x & (1 << i)) table[b][x] ^= sobol_dim1_column(8 * b + i);
+  }
+};
+constexpr SobolDim1Tables kSobolDim1;
+
+}  // namespace
+
 uint32_t sobol_dim1(uint32_t index) {
-  // Generator matrix of the second Sobol dimension: the upper-triangular Pascal matrix mod 2, whose
-  // column j is v_j = v_{j-1} ^ (v_{j-1} >> 1) starting from the top bit.
-  uint32_t result = 0;
-  for (uint32_t v = 1u << 31; index != 0; index >>= 1, v ^= v >> 1)
-    if (index & 1u) result ^= v;
-  return result;
+  return kSobolDim1.table[0][index & 0xffu] ^ kSobolDim1.table[1][(index >> 8) & 0xffu] ^
+         kSobolDim1.table[2][(index >> 16) & 0xffu] ^ kSobolDim1.table[3][index >> 24];
 }
 
 uint32_t owen_scramble(uint32_t x, uint32_t seed) {
@@ -95,6 +133,7 @@ void Sampler::start_pixel_sample(uint32_t px, uint32_t py, uint32_t sample_index
   px_ = px;
   py_ = py;
   sample_index_ = sample_index;
+  pixel_key_ = hash_u64(px, py, seed_);
   std::fill(std::begin(count_), std::end(count_), 0u);
   stream_started_ = 0;
 }
@@ -106,8 +145,8 @@ uint32_t Sampler::dimensions_used_total() const {
 }
 
 uint64_t Sampler::next_request(SampleUse use) {
-  const uint32_t count = count_[index(use)]++;
-  return hash_u64(px_, py_, seed_, static_cast<uint64_t>(use), count);
+  const uint64_t count = count_[index(use)]++;
+  return mix_bits(pixel_key_ ^ mix_bits(((static_cast<uint64_t>(use) << 32) | count) + 0x9e3779b97f4a7c15ull));
 }
 
 Pcg32& Sampler::random_stream(SampleUse use) {
@@ -128,9 +167,8 @@ float Sampler::get_1d(SampleUse use) {
     }
     case SamplerKind::Stratified: {
       const uint64_t key = next_request(use);
-      const uint32_t block = sample_index_ / spp_;
-      const uint32_t stratum = permutation_element(sample_index_ % spp_, spp_, hash_u64(key, block));
-      const float jitter = bits_to_float(hash_u64(key, sample_index_, 0x1dull));
+      const uint32_t stratum = stratum_of(key, sample_index_, spp_);
+      const float jitter = bits_to_float(jitter_bits(key, sample_index_));
       return std::min((static_cast<float>(stratum) + jitter) / static_cast<float>(spp_), kOneMinusEpsilon);
     }
     case SamplerKind::Sobol: {
@@ -152,9 +190,8 @@ Vec2 Sampler::get_2d(SampleUse use) {
     }
     case SamplerKind::Stratified: {
       const uint64_t key = next_request(use);
-      const uint32_t block = sample_index_ / spp_;
-      const uint32_t stratum = permutation_element(sample_index_ % spp_, spp_, hash_u64(key, block));
-      const uint64_t jitter = hash_u64(key, sample_index_, 0x2dull);
+      const uint32_t stratum = stratum_of(key, sample_index_, spp_);
+      const uint64_t jitter = jitter_bits(key, sample_index_);
       const float sx = static_cast<float>(stratum % strata_x_), sy = static_cast<float>(stratum / strata_x_);
       return Vec2(std::min((sx + bits_to_float(jitter)) / static_cast<float>(strata_x_), kOneMinusEpsilon),
                   std::min((sy + bits_to_float(jitter >> 32)) / static_cast<float>(strata_y_), kOneMinusEpsilon));

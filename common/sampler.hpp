@@ -68,6 +68,7 @@ class Sampler {
   uint64_t seed_;
   uint32_t strata_x_ = 1, strata_y_ = 1;
   uint32_t px_ = 0, py_ = 0, sample_index_ = 0;
+  uint64_t pixel_key_ = 0;  // hash of (pixel, seed), the root of every request's key
   uint32_t count_[kUses] = {};
   uint32_t stream_started_ = 0;  // bit per use: its Random stream is seeded for this pixel sample
   Pcg32 streams_[kUses];
