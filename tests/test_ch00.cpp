@@ -121,14 +121,9 @@ TEST_CASE("importance sampling x squared with p equal 2x", "[analytic][exercise]
   const Strategy<double> p = linear_ramp_pdf();
   Pcg32 rng(3, 4);
   const int kRuns = 4000, kN = 64;
-  double mean = 0, m2 = 0;
-  for (int k = 0; k < kRuns; ++k) {
-    const double v = importance_estimate(f, p, rng, kN);
-    const double d = v - mean;
-    mean += d / (k + 1);
-    m2 += d * (v - mean);
-  }
-  const double var = m2 / (kRuns - 1);
+  RunningStats s;
+  for (int k = 0; k < kRuns; ++k) s.add(importance_estimate(f, p, rng, kN));
+  const double mean = s.mean, var = s.variance();
   CHECK(std::abs(mean - 1.0 / 3) < 4 * std::sqrt(var / kRuns));
   // Var[F_n] = (1/72)/n; the sample variance of 4000 near-normal values is good to ~2.2%.
   CHECK(var * kN == Approx(1.0 / 72).epsilon(0.12));
@@ -159,14 +154,9 @@ TEST_CASE("stratified variance of e to the x matches its closed form", "[analyti
   Pcg32 rng(21, 22);
   for (int n : {4, 16, 64, 256}) {
     const int kRuns = 20000;
-    double mean = 0, m2 = 0;
-    for (int k = 0; k < kRuns; ++k) {
-      const double v = stratified_estimate_1d(f, 0, 1, rng, n);
-      const double d = v - mean;
-      mean += d / (k + 1);
-      m2 += d * (v - mean);
-    }
-    const double var = m2 / (kRuns - 1), exact = stratified_exp_variance(n);
+    RunningStats s;
+    for (int k = 0; k < kRuns; ++k) s.add(stratified_estimate_1d(f, 0, 1, rng, n));
+    const double mean = s.mean, var = s.variance(), exact = stratified_exp_variance(n);
     INFO("n = " << n << ": variance " << var << ", closed form " << exact);
     CHECK(std::abs(mean - (std::exp(1.0) - 1)) < 4 * std::sqrt(var / kRuns));
     // The estimate is a sum of n independent cell terms, nearly normal: Var[s^2] = 2 s^4/(R - 1).

@@ -35,14 +35,15 @@ using Estimator = std::function<double(Pcg32& rng, int n)>;
 
 // BEGIN EXERCISE importance_sampling
 // F_n = (1/n) sum_j f(X_j) / p(X_j) with X_j ~ p (Veach 1997, eq. 2.8). Uniform sampling is the case
-// p = 1 / |D|. A sample with p(X) = 0 cannot be drawn by a correct strategy; if it is, the quotient
-// is infinite and the caller counts the non-finite estimate.
+// p = 1 / |D|. A sample where p(X) = 0 (a warp's boundary, an event of probability zero) adds
+// nothing, as in pbrt: f/p would be 0/0 there.
 template <typename X>
 double importance_estimate(const Integrand<X>& f, const Strategy<X>& p, Pcg32& rng, int n) {
   double sum = 0;
   for (int j = 0; j < n; ++j) {
     const X x = p.sample(rng);
-    sum += f(x) / p.pdf(x);
+    const double pdf = p.pdf(x);
+    if (pdf > 0) sum += f(x) / pdf;
   }
   return sum / n;
 }

@@ -110,7 +110,7 @@ inline std::vector<Experiment> make_experiments() {
   }
   {  // 5. A glossy lobe on the hemisphere: integral of cos^20 over solid angle = 2 pi / 21.
     const double n = 20;
-    Integrand<glm::dvec3> f = [n](const glm::dvec3& w) { return w.z > 0 ? std::pow(w.z, n) : 0.0; };
+    Integrand<Vec3> f = [n](const Vec3& w) { return w.z > 0 ? std::pow(double(w.z), n) : 0.0; };
     const double exact = 2 * kPi64 / (n + 1);
     // Sampling the lobe cos^m: sigma^2 = 4 pi^2 / ((m + 1)(2n - m + 1)) - I^2, finite for m < 2n + 1.
     auto sigma2 = [&](double m) { return 4 * kPi64 * kPi64 / ((m + 1) * (2 * n - m + 1)) - exact * exact; };

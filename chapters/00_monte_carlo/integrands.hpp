@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "chapters/00_monte_carlo/estimators.hpp"
+#include "common/sampling.hpp"
 
 namespace ris::ch00 {
 
@@ -53,30 +54,31 @@ inline Strategy<glm::dvec2> uniform_rectangle(glm::dvec2 lo, glm::dvec2 hi) {
           }};
 }
 
-// --- directions: the hemisphere around +z, pdfs per steradian (pdf_sa) ----------------------------
-// The cosine-power lobe p(w) = (m + 1)/(2 pi) cos^m(theta): cos(theta) = u^(1/(m+1)), phi = 2 pi v.
-// m = 0 is uniform on the hemisphere, m = 1 is cosine-weighted.
-inline Strategy<glm::dvec3> cosine_power_pdf_sa(double m) {
-  return {[m](Pcg32& rng) {
-            const double cos_t = std::pow(1 - rng.next_double(), 1 / (m + 1));
-            const double sin_t = std::sqrt(std::max(0.0, 1 - cos_t * cos_t));
-            const double phi = 2 * kPi64 * rng.next_double();
-            return glm::dvec3(sin_t * std::cos(phi), sin_t * std::sin(phi), cos_t);
-          },
-          [m](const glm::dvec3& w) {
-            return w.z > 0 ? (m + 1) / (2 * kPi64) * std::pow(w.z, m) : 0.0;
-          }};
+// --- directions: the hemisphere around +z, pdfs per steradian (pdf_sa), from common/sampling --------
+// The cosine-power lobe p(w) = (m + 1)/(2 pi) cos^m(theta): m = 0 is uniform on the hemisphere,
+// m = 1 is cosine-weighted (and drawn by Malley's method, as the renderer does).
+inline Strategy<Vec3> cosine_power_pdf_sa(float m) {
+  auto u2 = [](Pcg32& rng) {
+    const float u = rng.next_float();
+    return Vec2(u, rng.next_float());
+  };
+  if (m == 0)
+    return {[u2](Pcg32& rng) { return sample_uniform_hemisphere(u2(rng)); },
+            [](const Vec3& w) { return w.z >= 0 ? double(pdf_sa_uniform_hemisphere()) : 0.0; }};
+  if (m == 1)
+    return {[u2](Pcg32& rng) { return sample_cosine_hemisphere(u2(rng)); },
+            [](const Vec3& w) { return double(pdf_sa_cosine_hemisphere(w.z)); }};
+  return {[u2, m](Pcg32& rng) { return sample_phong_lobe(u2(rng), m); },
+          [m](const Vec3& w) { return double(pdf_sa_phong_lobe(w.z, m)); }};
 }
 
 // Uniform on the whole sphere, p = 1/(4 pi): half the directions miss the hemisphere.
-inline Strategy<glm::dvec3> uniform_sphere_pdf_sa() {
+inline Strategy<Vec3> uniform_sphere_pdf_sa() {
   return {[](Pcg32& rng) {
-            const double z = 1 - 2 * rng.next_double();
-            const double r = std::sqrt(std::max(0.0, 1 - z * z));
-            const double phi = 2 * kPi64 * rng.next_double();
-            return glm::dvec3(r * std::cos(phi), r * std::sin(phi), z);
+            const float u = rng.next_float();
+            return sample_uniform_sphere(Vec2(u, rng.next_float()));
           },
-          [](const glm::dvec3&) { return 1 / (4 * kPi64); }};
+          [](const Vec3&) { return double(pdf_sa_uniform_sphere()); }};
 }
 
 // --- the real line: mixtures of Gaussians ---------------------------------------------------------

@@ -20,6 +20,19 @@
 
 namespace ris::ch00 {
 
+// Welford's running mean and sum of squared deviations (Knuth, TAOCP vol. 2, 4.2.2).
+struct RunningStats {
+  int64_t count = 0;
+  double mean = 0, m2 = 0;
+  void add(double v) {
+    ++count;
+    const double d = v - mean;
+    mean += d / static_cast<double>(count);
+    m2 += d * (v - mean);
+  }
+  double variance() const { return count > 1 ? m2 / static_cast<double>(count - 1) : std::nan(""); }
+};
+
 struct Result {
   std::string experiment, estimator, note;
   double exact = 0;
@@ -52,16 +65,13 @@ inline Result run_estimator(const Experiment& ex, const EstimatorCase& c, int64_
   const int64_t unit = c.unit > 0 ? c.unit : std::max<int64_t>(1, samples / std::max(1, batches));
   const int64_t units = std::max<int64_t>(1, samples / unit);
   Pcg32 rng = estimator_rng(ex, c, seed);
-  // Welford's running mean and sum of squared deviations over the unit estimates.
-  double mean = 0, m2 = 0;
+  RunningStats stats;  // over the unit estimates
   int64_t nonfinite = 0;
   const auto start = std::chrono::steady_clock::now();
   for (int64_t k = 0; k < units; ++k) {
     const double v = c.estimate(rng, static_cast<int>(unit));
     if (!std::isfinite(v)) ++nonfinite;
-    const double d = v - mean;
-    mean += d / static_cast<double>(k + 1);
-    m2 += d * (v - mean);
+    stats.add(v);
   }
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -71,11 +81,10 @@ inline Result run_estimator(const Experiment& ex, const EstimatorCase& c, int64_
   r.estimator = c.name;
   r.note = c.note;
   r.exact = ex.exact;
-  r.estimate = mean;
+  r.estimate = stats.mean;
   r.units = units;
   r.samples = units * unit;
-  r.variance = units > 1 ? m2 / static_cast<double>(units - 1) / static_cast<double>(units)
-                         : std::nan("");
+  r.variance = stats.variance() / static_cast<double>(units);
   r.std_error = std::sqrt(r.variance);
   r.variance_per_sample = r.variance * static_cast<double>(r.samples);
   r.seconds = seconds;
