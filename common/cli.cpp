@@ -10,6 +10,8 @@
 #include <thread>
 #include <type_traits>
 
+#include "common/image_io.hpp"
+
 namespace ris {
 
 namespace fs = std::filesystem;
@@ -55,12 +57,6 @@ Cli::ValueParser number_parser(T* out, T min, T max, const char* kind) {
     *out = v;
     return "";
   };
-}
-
-std::string lower_extension(const std::string& path) {
-  std::string ext = fs::path(path).extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
-  return ext;
 }
 
 // True when a and b name the same file (an existing one, or the same path once normalised).

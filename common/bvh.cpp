@@ -1,0 +1,175 @@
+// bvh: the scene's two trees and their traversal (see bvh.hpp for the overview).
+#include "common/bvh.hpp"
+
+namespace ris {
+namespace {
+
+constexpr int kStackSize = 64;  // the build keeps every tree shallower than this
+
+// The slab test of a node, unrolled (common/shapes/bounds.hpp explains the robustness).
+inline bool hits_node(const BvhNode& node, const RaySlabs& r, float tmax) {
+  return slab_test(node.lo, node.hi, r, tmax);
+}
+
+}  // namespace
+
+Bvh::Bvh(const SceneGeometry& geometry, int threads) {
+  num_triangles_ = static_cast<uint32_t>(geometry.triangles.size());
+  num_shapes_ = static_cast<uint32_t>(geometry.shapes.size());
+
+  // Triangles: tree, then vertices copied in leaf order.
+  std::vector<Aabb> boxes(geometry.triangles.size());
+  for (size_t i = 0; i < boxes.size(); ++i) boxes[i] = geometry.triangles[i].bounds();
+  BvhTree tree = build_bvh_tree(boxes, threads);
+  tri_nodes_ = std::move(tree.nodes);
+  tri_ids_ = std::move(tree.order);
+  tri_depth_ = tree.depth;
+  tris_.resize(tri_ids_.size());
+  for (size_t i = 0; i < tri_ids_.size(); ++i) tris_[i] = geometry.triangles[tri_ids_[i]];
+
+  // Shapes: their world bounds over the shutter.
+  shapes_ = geometry.shapes;
+  boxes.resize(shapes_.size());
+  to_world_.resize(shapes_.size());
+  to_object_.resize(shapes_.size());
+  for (size_t i = 0; i < shapes_.size(); ++i) {
+    boxes[i] = shapes_[i].world_bounds();
+    to_world_[i] = glm::dmat4(shapes_[i].to_world);
+    to_object_[i] = glm::inverse(to_world_[i]);
+  }
+  tree = build_bvh_tree(boxes, threads);
+  shape_nodes_ = std::move(tree.nodes);
+  shape_order_ = std::move(tree.order);
+  shape_depth_ = tree.depth;
+  planes_ = geometry.planes;
+}
+
+size_t Bvh::triangle_bytes() const {
+  return tri_nodes_.size() * sizeof(BvhNode) + tris_.size() * sizeof(Triangle) + tri_ids_.size() * sizeof(uint32_t);
+}
+
+// The traversal loop (pbrt-v3 BVHAccel::Intersect): visit a node; if the ray meets its box, test a
+// leaf's primitives, or go on to the child on the near side of the split axis and push the other.
+template <bool kAnyHit>
+bool Bvh::trace_triangles(const Ray& ray, float& tmax, uint32_t& best, TriangleHit& best_hit) const {
+  if (tri_nodes_.empty()) return false;
+  RaySlabs slabs(ray.origin, ray.dir);
+  WatertightRay wray(ray);
+  uint32_t stack[kStackSize];
+  int sp = 0;
+  uint32_t index = 0;
+  bool found = false;
+  for (;;) {
+    const BvhNode& node = tri_nodes_[index];
+    if (hits_node(node, slabs, tmax)) {
+      if (node.count == 0) {
+        if (slabs.neg[node.axis]) {
+          stack[sp++] = index + 1;
+          index = node.offset;
+        } else {
+          stack[sp++] = node.offset;
+          index = index + 1;
+        }
+        continue;
+      }
+      for (uint32_t i = node.offset, end = node.offset + node.count; i < end; ++i) {
+        TriangleHit h;
+        if (intersect_triangle(wray, tris_[i], tmax, h)) {
+          if constexpr (kAnyHit) return true;
+          found = true;
+          tmax = h.t;
+          best = i;
+          best_hit = h;
+        }
+      }
+    }
+    if (sp == 0) break;
+    index = stack[--sp];
+  }
+  return found;
+}
+
+bool Bvh::intersect_primitive(uint32_t s, const Ray& ray, float tmax, Hit& hit) const {
+  const ShapePrimitive& prim = shapes_[s];
+  if (prim.moves()) {
+    glm::dmat4 m(prim.motion(ray.time));
+    return intersect_transformed(prim.shape, m, glm::inverse(m), ray, tmax, hit);
+  }
+  return intersect_transformed(prim.shape, to_world_[s], to_object_[s], ray, tmax, hit);
+}
+
+template <bool kAnyHit>
+bool Bvh::trace_shapes(const Ray& ray, float& tmax, Hit& hit) const {
+  if (shape_nodes_.empty()) return false;
+  RaySlabs slabs(ray.origin, ray.dir);
+  uint32_t stack[kStackSize];
+  int sp = 0;
+  uint32_t index = 0;
+  bool found = false;
+  for (;;) {
+    const BvhNode& node = shape_nodes_[index];
+    if (hits_node(node, slabs, tmax)) {
+      if (node.count == 0) {
+        stack[sp++] = slabs.neg[node.axis] ? index + 1 : node.offset;
+        index = slabs.neg[node.axis] ? node.offset : index + 1;
+        continue;
+      }
+      for (uint32_t i = node.offset, end = node.offset + node.count; i < end; ++i) {
+        Hit h;
+        uint32_t s = shape_order_[i];
+        if (intersect_primitive(s, ray, tmax, h)) {
+          if constexpr (kAnyHit) return true;
+          found = true;
+          tmax = h.t;
+          hit = h;
+          hit.prim = num_triangles_ + s;
+        }
+      }
+    }
+    if (sp == 0) break;
+    index = stack[--sp];
+  }
+  return found;
+}
+
+bool Bvh::intersect(const Ray& ray, Hit& hit) const {
+  float tmax = ray.tmax;
+  uint32_t best = 0;
+  TriangleHit th{};
+  bool found = false;
+  if (trace_triangles<false>(ray, tmax, best, th)) {
+    const Triangle& tri = tris_[best];
+    found = true;
+    hit.t = th.t;
+    hit.p = triangle_point(tri, th, hit.p_error);
+    hit.ng = tri.normal();
+    hit.uv = Vec2(th.b1, th.b2);
+    hit.prim = tri_ids_[best];
+    hit.time = ray.time;
+  }
+  if (trace_shapes<false>(ray, tmax, hit)) found = true;
+  for (uint32_t j = 0; j < planes_.size(); ++j) {
+    Hit h;
+    if (planes_[j].intersect(ray, tmax, h)) {
+      found = true;
+      tmax = h.t;
+      hit = h;
+      hit.prim = num_triangles_ + num_shapes_ + j;
+    }
+  }
+  return found;
+}
+
+bool Bvh::occluded(const Ray& ray) const {
+  float tmax = ray.tmax;
+  uint32_t best = 0;
+  TriangleHit th{};
+  if (trace_triangles<true>(ray, tmax, best, th)) return true;
+  Hit h;
+  if (trace_shapes<true>(ray, tmax, h)) return true;
+  for (const Plane& plane : planes_)
+    if (plane.intersect(ray, tmax, h)) return true;
+  return false;
+}
+
+}  // namespace ris

@@ -1,0 +1,99 @@
+// bvh: the bounding volume hierarchy every chapter traces rays against.
+//
+// Structure (a student's map):
+//  - build (bvh_build.cpp): top-down, binned surface area heuristic (Wald, "On fast Construction of
+//    SAH-based Bounding Volume Hierarchies", RT 2007): centroids are binned into 16 bins on each
+//    axis, the cheapest of the 3 x 15 planes wins, or a leaf when splitting costs more than
+//    intersecting. The two halves of the top levels are built on separate threads.
+//  - layout: nodes flattened depth first, 32 bytes each (pbrt-v3 LinearBVHNode): the first child
+//    follows its parent, the node stores the index of the second; leaves store a range.
+//  - traversal (bvh.cpp): a stack, near child first by the sign of the ray's direction on the
+//    node's split axis, the robust slab test of common/shapes/bounds.hpp, the watertight triangle
+//    test of common/shapes/triangle.hpp; closest hit, and any hit for shadow rays.
+//
+// The scene's geometry goes into two trees: one over static triangles (the bulk), whose vertices
+// are copied in leaf order so a leaf reads consecutive memory (36 bytes per triangle), and a small
+// one over analytic and moving primitives, intersected through a switch on the shape. Infinite
+// planes are kept outside both and tested one by one.
+//
+// Primitive ids in Hit::prim: triangles [0, T), then shapes [T, T + S), then planes.
+#pragma once
+
+#include "common/math.hpp"
+#include "common/ray.hpp"
+#include "common/shapes/bounds.hpp"
+#include "common/shapes/hit.hpp"
+#include "common/shapes/plane.hpp"
+#include "common/shapes/primitive.hpp"
+#include "common/shapes/triangle.hpp"
+
+#include <cstdint>
+#include <vector>
+
+namespace ris {
+
+struct BvhNode {
+  Vec3 lo;          // box
+  uint32_t offset;  // leaf: first primitive in the tree's order; inner: index of the second child
+  Vec3 hi;
+  uint16_t count;   // primitives in a leaf; 0 for an inner node
+  uint8_t axis;     // inner: the split axis, for the near-child-first order
+  uint8_t pad = 0;
+};
+static_assert(sizeof(BvhNode) == 32, "BVH nodes are 32 bytes");
+
+// A tree over boxes: nodes, and the primitive indices in leaf order.
+struct BvhTree {
+  std::vector<BvhNode> nodes;
+  std::vector<uint32_t> order;
+  int depth = 0;
+};
+
+// Builds the tree. Boxes that are empty or not finite are left out (they could never be hit
+// meaningfully). threads = 0 means all hardware threads; the tree does not depend on it.
+BvhTree build_bvh_tree(const std::vector<Aabb>& boxes, int threads = 0);
+
+// Everything a scene gives the BVH. Triangles are static and in world space.
+struct SceneGeometry {
+  std::vector<Triangle> triangles;
+  std::vector<ShapePrimitive> shapes;
+  std::vector<Plane> planes;
+};
+
+class Bvh {
+ public:
+  Bvh() = default;
+  explicit Bvh(const SceneGeometry& geometry, int threads = 0);
+
+  // The closest hit in (0, ray.tmax) at ray.time; fills every field of hit.
+  bool intersect(const Ray& ray, Hit& hit) const;
+  // Is anything hit in (0, ray.tmax)? (shadow rays; stops at the first hit found)
+  bool occluded(const Ray& ray) const;
+
+  uint32_t triangle_count() const { return static_cast<uint32_t>(tri_ids_.size()); }
+  uint32_t primitive_count() const { return num_triangles_ + num_shapes_ + static_cast<uint32_t>(planes_.size()); }
+  size_t node_count() const { return tri_nodes_.size() + shape_nodes_.size(); }
+  int depth() const { return std::max(tri_depth_, shape_depth_); }
+  // Memory of the triangle part: nodes, vertices in leaf order, and their original ids.
+  size_t triangle_bytes() const;
+
+ private:
+  template <bool kAnyHit>
+  bool trace_triangles(const Ray& ray, float& tmax, uint32_t& best, TriangleHit& best_hit) const;
+  template <bool kAnyHit>
+  bool trace_shapes(const Ray& ray, float& tmax, Hit& hit) const;
+  bool intersect_primitive(uint32_t shape, const Ray& ray, float tmax, Hit& hit) const;
+
+  std::vector<BvhNode> tri_nodes_;
+  std::vector<Triangle> tris_;      // in leaf order
+  std::vector<uint32_t> tri_ids_;   // original index of each
+  std::vector<BvhNode> shape_nodes_;
+  std::vector<uint32_t> shape_order_;
+  std::vector<ShapePrimitive> shapes_;
+  std::vector<glm::dmat4> to_world_, to_object_;  // of static shapes
+  std::vector<Plane> planes_;
+  uint32_t num_triangles_ = 0, num_shapes_ = 0;
+  int tri_depth_ = 0, shape_depth_ = 0;
+};
+
+}  // namespace ris

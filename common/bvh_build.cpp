@@ -1,0 +1,202 @@
+// bvh_build: the binned SAH build (see bvh.hpp for the overview).
+#include "common/bvh.hpp"
+
+#include <algorithm>
+#include <thread>
+
+namespace ris {
+namespace {
+
+constexpr int kBins = 16;
+constexpr int kMaxLeaf = 8;         // leaves hold at most this many primitives...
+constexpr int kMaxDegenerateLeaf = 16;  // ...unless their centroids coincide and splitting cannot help
+constexpr double kTraversalCost = 1.0;  // relative to one primitive test (SAH, MacDonald and Booth 1990)
+constexpr int kMaxSahDepth = 32;    // deeper, split at the object median: depth stays below 64
+constexpr uint32_t kParallelMin = 32768;
+
+struct Bin {
+  Aabb box, centroids;
+  uint32_t count = 0;
+};
+
+double half_area(const Aabb& b) {
+  if (b.empty()) return 0.0;
+  glm::dvec3 e = glm::dvec3(b.hi) - glm::dvec3(b.lo);
+  return e.x * e.y + e.y * e.z + e.z * e.x;
+}
+
+class Builder {
+ public:
+  Builder(const std::vector<Aabb>& boxes, std::vector<uint32_t>& order, std::vector<Vec3>& centroids, int parallel_depth)
+      : boxes_(boxes), order_(order), centroids_(centroids), parallel_depth_(parallel_depth) {}
+
+  // Appends the subtree of order[begin, end) to out in depth-first order; returns its depth.
+  int build(uint32_t begin, uint32_t end, const Aabb& box, const Aabb& cbox, int depth, std::vector<BvhNode>& out) {
+    uint32_t n = end - begin;
+    uint32_t self = static_cast<uint32_t>(out.size());
+    out.push_back(BvhNode{box.lo, begin, box.hi, static_cast<uint16_t>(n), 0, 0});
+    if (n <= 1) return 1;
+
+    Vec3 ext = cbox.extent();
+    int axis = ext.x > ext.y ? (ext.x > ext.z ? 0 : 2) : (ext.y > ext.z ? 1 : 2);
+    uint32_t mid = begin;
+    Aabb lbox, lcbox, rbox, rcbox;
+    bool split = false;
+
+    if (depth < kMaxSahDepth) {
+      split = sah_split(begin, end, box, cbox, mid, axis, lbox, lcbox, rbox, rcbox);
+      if (!split && n <= kMaxDegenerateLeaf) return 1;  // a leaf is cheaper, or no plane divides
+    } else if (n <= kMaxLeaf) {
+      return 1;
+    }
+    if (!split) {
+      // Object median: always divides, and keeps degenerate inputs logarithmic in depth.
+      mid = begin + n / 2;
+      std::nth_element(order_.begin() + begin, order_.begin() + mid, order_.begin() + end,
+                       [&](uint32_t a, uint32_t b) { return centroids_[a][axis] < centroids_[b][axis]; });
+      range_bounds(begin, mid, lbox, lcbox);
+      range_bounds(mid, end, rbox, rcbox);
+    }
+    out[self].count = 0;
+    out[self].axis = static_cast<uint8_t>(axis);
+
+    int dl, dr;
+    if (depth < parallel_depth_ && n >= kParallelMin) {
+      // The two halves on two threads, each into its own array, then appended with the second
+      // child's inner-node offsets moved by where its array lands.
+      std::vector<BvhNode> left, right;
+      std::thread worker([&] { dl = build(begin, mid, lbox, lcbox, depth + 1, left); });
+      dr = build(mid, end, rbox, rcbox, depth + 1, right);
+      worker.join();
+      append(out, left);
+      out[self].offset = static_cast<uint32_t>(out.size());
+      append(out, right);
+    } else {
+      dl = build(begin, mid, lbox, lcbox, depth + 1, out);
+      out[self].offset = static_cast<uint32_t>(out.size());
+      dr = build(mid, end, rbox, rcbox, depth + 1, out);
+    }
+    return 1 + std::max(dl, dr);
+  }
+
+ private:
+  static void append(std::vector<BvhNode>& out, const std::vector<BvhNode>& part) {
+    uint32_t base = static_cast<uint32_t>(out.size());
+    for (BvhNode node : part) {
+      if (node.count == 0) node.offset += base;
+      out.push_back(node);
+    }
+  }
+
+  void range_bounds(uint32_t begin, uint32_t end, Aabb& box, Aabb& cbox) const {
+    box = Aabb{};
+    cbox = Aabb{};
+    for (uint32_t i = begin; i < end; ++i) {
+      box.extend(boxes_[order_[i]]);
+      cbox.extend(centroids_[order_[i]]);
+    }
+  }
+
+  // The best of the 3 x (kBins - 1) bin planes by the SAH. On success partitions the range and
+  // returns the children's boxes; fails when no plane beats a leaf (for small n) or none divides.
+  bool sah_split(uint32_t begin, uint32_t end, const Aabb& box, const Aabb& cbox, uint32_t& mid, int& axis,
+                 Aabb& lbox, Aabb& lcbox, Aabb& rbox, Aabb& rcbox) {
+    uint32_t n = end - begin;
+    double best_cost = kInfinity;
+    int best_axis = -1, best_plane = -1;
+    Bin bins[3][kBins];
+    float scale[3];
+    for (int a = 0; a < 3; ++a) {
+      float e = cbox.hi[a] - cbox.lo[a];
+      scale[a] = (e > 0.0f && std::isfinite(e)) ? kBins / e : 0.0f;
+    }
+    for (uint32_t i = begin; i < end; ++i) {
+      uint32_t p = order_[i];
+      for (int a = 0; a < 3; ++a) {
+        if (scale[a] == 0.0f) continue;
+        Bin& b = bins[a][bin_of(centroids_[p][a], cbox.lo[a], scale[a])];
+        b.box.extend(boxes_[p]);
+        b.centroids.extend(centroids_[p]);
+        ++b.count;
+      }
+    }
+    double inv_area = 1.0 / half_area(box);
+    for (int a = 0; a < 3; ++a) {
+      if (scale[a] == 0.0f) continue;
+      // Sweep from the right, then from the left: cost of each plane between bins k-1 and k.
+      double right_cost[kBins];
+      Aabb acc;
+      uint32_t cnt = 0;
+      for (int k = kBins - 1; k > 0; --k) {
+        acc.extend(bins[a][k].box);
+        cnt += bins[a][k].count;
+        right_cost[k] = cnt * half_area(acc);
+      }
+      acc = Aabb{};
+      cnt = 0;
+      for (int k = 1; k < kBins; ++k) {
+        acc.extend(bins[a][k - 1].box);
+        cnt += bins[a][k - 1].count;
+        if (cnt == 0 || cnt == n) continue;
+        double cost = kTraversalCost + (cnt * half_area(acc) + right_cost[k]) * inv_area;
+        if (cost < best_cost) best_cost = cost, best_axis = a, best_plane = k;
+      }
+    }
+    if (best_axis < 0) return false;
+    if (n <= kMaxLeaf && best_cost >= double(n)) return false;
+
+    axis = best_axis;
+    float lo = cbox.lo[axis], s = scale[axis];
+    auto it = std::partition(order_.begin() + begin, order_.begin() + end,
+                             [&](uint32_t p) { return bin_of(centroids_[p][axis], lo, s) < best_plane; });
+    mid = static_cast<uint32_t>(it - order_.begin());
+    lbox = lcbox = rbox = rcbox = Aabb{};
+    for (int k = 0; k < kBins; ++k) {
+      const Bin& b = bins[axis][k];
+      (k < best_plane ? lbox : rbox).extend(b.box);
+      (k < best_plane ? lcbox : rcbox).extend(b.centroids);
+    }
+    return mid != begin && mid != end;
+  }
+
+  static int bin_of(float c, float lo, float scale) {
+    int b = static_cast<int>((c - lo) * scale);
+    return std::clamp(b, 0, kBins - 1);
+  }
+
+  const std::vector<Aabb>& boxes_;
+  std::vector<uint32_t>& order_;
+  std::vector<Vec3>& centroids_;
+  int parallel_depth_;
+};
+
+bool finite_box(const Aabb& b) {
+  for (int i = 0; i < 3; ++i)
+    if (!std::isfinite(b.lo[i]) || !std::isfinite(b.hi[i])) return false;
+  return !b.empty();
+}
+
+}  // namespace
+
+BvhTree build_bvh_tree(const std::vector<Aabb>& boxes, int threads) {
+  BvhTree tree;
+  std::vector<Vec3> centroids(boxes.size());
+  Aabb box, cbox;
+  for (uint32_t i = 0; i < boxes.size(); ++i) {
+    if (!finite_box(boxes[i])) continue;
+    tree.order.push_back(i);
+    centroids[i] = boxes[i].centroid();
+    box.extend(boxes[i]);
+    cbox.extend(centroids[i]);
+  }
+  if (tree.order.empty()) return tree;
+  if (threads <= 0) threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  int parallel_depth = 0;
+  while ((1 << parallel_depth) < threads) ++parallel_depth;
+  Builder builder(boxes, tree.order, centroids, parallel_depth);
+  tree.nodes.reserve(2 * tree.order.size() / 3 + 1);
+  tree.depth = builder.build(0, static_cast<uint32_t>(tree.order.size()), box, cbox, 0, tree.nodes);
+  return tree;
+}
+
+}  // namespace ris

@@ -1,0 +1,96 @@
+#include "common/film.hpp"
+
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+namespace ris {
+
+Film::Film(int width, int height) : width_(width), height_(height) {
+  if (width < 1 || height < 1)
+    throw std::invalid_argument("film size " + std::to_string(width) + "x" + std::to_string(height));
+  size_t n = static_cast<size_t>(width) * height;
+  pixels_ = std::make_unique<FilmPixel[]>(n);
+  splats_ = std::make_unique<std::atomic<int64_t>[]>(3 * n);
+  clear();
+}
+
+void Film::clear() {
+  size_t n = static_cast<size_t>(width_) * height_;
+  for (size_t i = 0; i < n; ++i) pixels_[i] = FilmPixel{};
+  for (size_t i = 0; i < 3 * n; ++i) splats_[i].store(0, std::memory_order_relaxed);
+  splat_count_ = 0;
+  nonfinite_splats_ = 0;
+}
+
+void Film::add_sample(int x, int y, const Rgb& L) {
+  FilmPixel& p = pixels_[index(x, y)];
+  if (!is_finite(L)) {
+    ++p.nonfinite;
+    return;
+  }
+  p.stats.add(DVec3(L));
+}
+
+void Film::splat(Vec2 pos, const Rgb& L) {
+  if (!(pos.x >= 0 && pos.y >= 0 && pos.x < width_ && pos.y < height_)) return;
+  int x = std::min(static_cast<int>(pos.x), width_ - 1), y = std::min(static_cast<int>(pos.y), height_ - 1);
+  constexpr double kScale = 0x1p32;
+  static_assert(kSplatFractionBits == 32);
+  int64_t fixed[3];
+  for (int c = 0; c < 3; ++c) {
+    double v = std::nearbyint(static_cast<double>(L[c]) * kScale);
+    if (!std::isfinite(v) || std::abs(v) >= 0x1p62) {
+      nonfinite_splats_.fetch_add(1, std::memory_order_relaxed);
+      return;
+    }
+    fixed[c] = static_cast<int64_t>(v);
+  }
+  size_t i = 3 * index(x, y);
+  for (int c = 0; c < 3; ++c) splats_[i + c].fetch_add(fixed[c], std::memory_order_relaxed);
+  splat_count_.fetch_add(1, std::memory_order_relaxed);
+}
+
+Image Film::mean_image() const {
+  Image image(width_, height_);
+  for (size_t i = 0; i < image.pixel_count(); ++i) image.pixels()[i] = Rgb(pixels_[i].stats.mean);
+  return image;
+}
+
+Image Film::variance_of_mean_image() const {
+  Image image(width_, height_);
+  for (size_t i = 0; i < image.pixel_count(); ++i)
+    image.pixels()[i] = Rgb(pixels_[i].stats.variance_of_mean());
+  return image;
+}
+
+Image Film::splat_image(double scale) const {
+  Image image(width_, height_);
+  for (size_t i = 0; i < image.pixel_count(); ++i)
+    for (int c = 0; c < 3; ++c)
+      image.pixels()[i][c] = static_cast<float>(
+          static_cast<double>(splats_[3 * i + c].load(std::memory_order_relaxed)) * 0x1p-32 * scale);
+  return image;
+}
+
+uint64_t Film::samples() const {
+  uint64_t n = 0;
+  for (size_t i = 0; i < static_cast<size_t>(width_) * height_; ++i) n += pixels_[i].stats.count;
+  return n;
+}
+
+uint64_t Film::nonfinite_samples() const {
+  uint64_t n = 0;
+  for (size_t i = 0; i < static_cast<size_t>(width_) * height_; ++i) n += pixels_[i].nonfinite;
+  return n;
+}
+
+uint64_t Film::min_pixel_samples() const {
+  uint64_t m = std::numeric_limits<uint64_t>::max();
+  for (size_t i = 0; i < static_cast<size_t>(width_) * height_; ++i)
+    m = std::min(m, pixels_[i].stats.count + pixels_[i].nonfinite);
+  return m;
+}
+
+}  // namespace ris

@@ -1,0 +1,199 @@
+#include "common/image_io.hpp"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <bit>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <vector>
+
+#include <tinyexr.h>
+
+// stb_image_write, compiled here with internal linkage so no other translation unit can clash.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wunused-function"
+#pragma GCC diagnostic ignored "-Wmissing-field-initializers"
+#pragma GCC diagnostic ignored "-Wsign-compare"
+#define STB_IMAGE_WRITE_STATIC
+#define STB_IMAGE_WRITE_IMPLEMENTATION
+#include <stb_image_write.h>
+#pragma GCC diagnostic pop
+
+namespace ris {
+
+namespace {
+
+void check_writable(const std::string& path, const Image& image) {
+  if (image.empty()) throw ImageIoError(path + ": cannot write an empty image");
+}
+
+// stb's callback interface: append the encoded bytes to a string.
+void append_to_string(void* context, void* data, int size) {
+  static_cast<std::string*>(context)->append(static_cast<const char*>(data), static_cast<size_t>(size));
+}
+
+std::string read_whole_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw ImageIoError(path + ": cannot open for reading");
+  std::ostringstream bytes;
+  bytes << in.rdbuf();
+  return bytes.str();
+}
+
+}  // namespace
+
+std::string lower_extension(const std::string& path) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  return ext;
+}
+
+void write_file_atomically(const std::string& path, const std::function<bool(const std::string&)>& write) {
+  static std::atomic<unsigned> counter{0};
+  std::string tmp = path + ".tmp" + std::to_string(getpid()) + "." + std::to_string(counter++);
+  bool ok = false;
+  std::string why;
+  try {
+    ok = write(tmp);
+  } catch (const std::exception& e) {
+    why = e.what();
+  }
+  std::error_code ec;
+  if (ok) {
+    std::filesystem::rename(tmp, path, ec);
+    if (!ec) return;
+    why = "cannot rename " + tmp + ": " + ec.message();
+  }
+  std::filesystem::remove(tmp, ec);
+  throw ImageIoError(why.empty() ? path + ": cannot write" : why);
+}
+
+void write_bytes_atomically(const std::string& path, const std::string& bytes) {
+  write_file_atomically(path, [&](const std::string& tmp) {
+    std::ofstream out(tmp, std::ios::binary);
+    out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+    out.close();
+    return static_cast<bool>(out);
+  });
+}
+
+void write_png(const std::string& path, const Image& image) {
+  check_writable(path, image);
+  std::vector<unsigned char> bytes(image.pixel_count() * 3);
+  for (size_t i = 0; i < image.pixel_count(); ++i)
+    for (int c = 0; c < 3; ++c) bytes[3 * i + c] = srgb_byte(image.pixels()[i][c]);
+  std::string encoded;
+  if (!stbi_write_png_to_func(append_to_string, &encoded, image.width(), image.height(), 3, bytes.data(),
+                              image.width() * 3))
+    throw ImageIoError(path + ": PNG encoding failed");
+  write_bytes_atomically(path, encoded);
+}
+
+void write_hdr(const std::string& path, const Image& image) {
+  check_writable(path, image);
+  std::string encoded;
+  const float* data = &image.pixels()[0].r;
+  if (!stbi_write_hdr_to_func(append_to_string, &encoded, image.width(), image.height(), 3, data))
+    throw ImageIoError(path + ": HDR encoding failed");
+  write_bytes_atomically(path, encoded);
+}
+
+// PFM (Portable Float Map): "PF\n<w> <h>\n<scale>\n", negative scale = little-endian, then float RGB
+// rows from the bottom of the image to the top.
+void write_pfm(const std::string& path, const Image& image) {
+  check_writable(path, image);
+  std::string bytes = "PF\n" + std::to_string(image.width()) + " " + std::to_string(image.height()) + "\n";
+  bytes += std::endian::native == std::endian::little ? "-1.0\n" : "1.0\n";
+  size_t header = bytes.size(), row = static_cast<size_t>(image.width()) * sizeof(Rgb);
+  bytes.resize(header + row * image.height());
+  for (int y = 0; y < image.height(); ++y)
+    std::memcpy(&bytes[header + row * (image.height() - 1 - y)], &image.at(0, y), row);
+  write_bytes_atomically(path, bytes);
+}
+
+void write_exr(const std::string& path, const Image& image) {
+  check_writable(path, image);
+  write_file_atomically(path, [&](const std::string& tmp) {
+    const char* err = nullptr;
+    int rc = SaveEXR(&image.pixels()[0].r, image.width(), image.height(), 3, 0, tmp.c_str(), &err);
+    if (rc != TINYEXR_SUCCESS) {
+      std::string why = path + ": EXR: " + (err ? err : "write failed");
+      if (err) FreeEXRErrorMessage(err);
+      throw ImageIoError(why);
+    }
+    return true;
+  });
+}
+
+void write_image(const std::string& path, const Image& image) {
+  std::string ext = lower_extension(path);
+  if (ext == ".png") return write_png(path, image);
+  if (ext == ".hdr") return write_hdr(path, image);
+  if (ext == ".pfm") return write_pfm(path, image);
+  if (ext == ".exr") return write_exr(path, image);
+  throw ImageIoError(path + ": unknown image extension '" + ext + "' (use .png .hdr .pfm .exr)");
+}
+
+Image read_pfm(const std::string& path) {
+  std::string bytes = read_whole_file(path);
+  std::istringstream header(bytes);
+  std::string magic;
+  long long width = 0, height = 0;
+  double scale = 0;
+  header >> magic >> width >> height >> scale;
+  if (!header || (magic != "PF" && magic != "Pf") || scale == 0 || !std::isfinite(scale))
+    throw ImageIoError(path + ": not a PFM file (bad header)");
+  if (width < 1 || height < 1 || width > 65536 || height > 65536)
+    throw ImageIoError(path + ": PFM size " + std::to_string(width) + "x" + std::to_string(height) +
+                       " out of range");
+  // Exactly one whitespace character separates the scale from the raster.
+  size_t offset = static_cast<size_t>(header.tellg()) + 1;
+  int channels = magic == "PF" ? 3 : 1;
+  size_t count = static_cast<size_t>(width) * height * channels;
+  if (bytes.size() < offset + count * 4)
+    throw ImageIoError(path + ": PFM file is truncated");
+  bool swap = (scale < 0) != (std::endian::native == std::endian::little);
+  Image image(static_cast<int>(width), static_cast<int>(height));
+  for (int y = 0; y < image.height(); ++y)
+    for (int x = 0; x < image.width(); ++x)
+      for (int c = 0; c < 3; ++c) {
+        size_t i = (static_cast<size_t>(image.height() - 1 - y) * image.width() + x) * channels +
+                   (channels == 3 ? c : 0);
+        uint32_t word;
+        std::memcpy(&word, &bytes[offset + 4 * i], 4);
+        if (swap) word = __builtin_bswap32(word);
+        image.at(x, y)[c] = std::bit_cast<float>(word);
+      }
+  return image;
+}
+
+Image read_exr(const std::string& path) {
+  float* rgba = nullptr;
+  int width = 0, height = 0;
+  const char* err = nullptr;
+  if (LoadEXR(&rgba, &width, &height, path.c_str(), &err) != TINYEXR_SUCCESS) {
+    std::string why = path + ": EXR: " + (err ? err : "cannot read");
+    if (err) FreeEXRErrorMessage(err);
+    throw ImageIoError(why);
+  }
+  Image image(width, height);
+  for (size_t i = 0; i < image.pixel_count(); ++i)
+    image.pixels()[i] = Rgb(rgba[4 * i], rgba[4 * i + 1], rgba[4 * i + 2]);
+  std::free(rgba);
+  return image;
+}
+
+Image read_image(const std::string& path) {
+  std::string ext = lower_extension(path);
+  if (ext == ".pfm") return read_pfm(path);
+  if (ext == ".exr") return read_exr(path);
+  throw ImageIoError(path + ": cannot read '" + ext + "' images (use .pfm or .exr)");
+}
+
+}  // namespace ris

@@ -1,0 +1,70 @@
+// bounds: the axis-aligned box of the BVH and its robust slab test.
+// Williams, Barrus, Morley, Shirley, "An Efficient and Robust Ray-Box Intersection Algorithm",
+// JGT 10(1), 2005 (precomputed inverse direction, IEEE infinities for axis-parallel rays) and
+// Ize, "Robust BVH Ray Traversal", JCGT 2(2), 2013 (t_far enlarged by 1 + 2 gamma(3), so that
+// rounding never makes a ray miss a box it hits).
+#pragma once
+
+#include "common/math.hpp"
+#include "common/shapes/offset.hpp"
+
+namespace ris {
+
+struct Aabb {
+  Vec3 lo{kInfinity};
+  Vec3 hi{-kInfinity};
+
+  bool empty() const { return lo.x > hi.x || lo.y > hi.y || lo.z > hi.z; }
+  void extend(const Vec3& p) {
+    lo = glm::min(lo, p);
+    hi = glm::max(hi, p);
+  }
+  void extend(const Aabb& b) {
+    lo = glm::min(lo, b.lo);
+    hi = glm::max(hi, b.hi);
+  }
+  Vec3 extent() const { return hi - lo; }
+  Vec3 centroid() const { return 0.5f * lo + 0.5f * hi; }  // no overflow for huge boxes
+  // Half the surface area (the SAH only needs ratios); 0 for an empty box.
+  float half_area() const {
+    if (empty()) return 0.0f;
+    Vec3 e = extent();
+    return e.x * e.y + e.y * e.z + e.z * e.x;
+  }
+  bool contains(const Vec3& p) const {
+    return p.x >= lo.x && p.x <= hi.x && p.y >= lo.y && p.y <= hi.y && p.z >= lo.z && p.z <= hi.z;
+  }
+};
+
+// What the slab test needs of a ray, computed once per ray. The direction's sign comes from the
+// inverse direction, so d = -0.0 (1/d = -inf) is ordered consistently (analytic-oracles.md D.4).
+struct RaySlabs {
+  Vec3 origin;
+  Vec3 inv_dir;
+  int neg[3];
+
+  explicit RaySlabs(const Vec3& o, const Vec3& d) : origin(o), inv_dir(1.0f / d.x, 1.0f / d.y, 1.0f / d.z) {
+    neg[0] = std::signbit(inv_dir.x);
+    neg[1] = std::signbit(inv_dir.y);
+    neg[2] = std::signbit(inv_dir.z);
+  }
+};
+
+// Does the ray segment (0, tmax) meet the box [lo, hi]? When the origin lies exactly on a slab
+// plane of an axis the ray is parallel to, 0 * inf = NaN: the comparisons below are false for NaN, so
+// a NaN never replaces a bound and that axis simply does not restrict the interval (the ray counts as
+// inside the slab, a conservative answer).
+inline bool slab_test(const Vec3& lo, const Vec3& hi, const RaySlabs& r, float tmax) {
+  constexpr float kFarScale = 1.0f + 2.0f * gamma_bound(3);  // Ize 2013
+  const Vec3* corner[2] = {&lo, &hi};
+  float t0 = 0.0f, t1 = tmax;
+  for (int a = 0; a < 3; ++a) {
+    float tn = ((*corner[r.neg[a]])[a] - r.origin[a]) * r.inv_dir[a];
+    float tf = ((*corner[1 - r.neg[a]])[a] - r.origin[a]) * r.inv_dir[a] * kFarScale;
+    t0 = tn > t0 ? tn : t0;
+    t1 = tf < t1 ? tf : t1;
+  }
+  return t0 <= t1;
+}
+
+}  // namespace ris

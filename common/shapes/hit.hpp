@@ -1,0 +1,61 @@
+// hit: what an intersection returns to shading, and the rays that leave it.
+#pragma once
+
+#include "common/math.hpp"
+#include "common/ray.hpp"
+#include "common/shapes/offset.hpp"
+
+#include <cstdint>
+
+namespace ris {
+
+inline constexpr uint32_t kNoPrimitive = 0xffffffffu;
+// Shadow rays toward a point stop this fraction short of it (pbrt-v4 ShadowEpsilon): relative to
+// the segment, so it is not a scene-scale epsilon; both ends are offset robustly as well.
+inline constexpr float kShadowEpsilon = 1e-4f;
+
+struct Hit {
+  float t = kInfinity;       // ray parameter of the hit (in units of the ray's dir)
+  Vec3 p{0.0f};              // the hit point, computed from the surface (not from o + t d)
+  Vec3 p_error{0.0f};        // conservative bound on |p - exact point| per axis
+  Vec3 ng{0.0f, 0.0f, 1.0f}; // unit geometric normal (winding / outward for closed shapes)
+  Vec2 uv{0.0f};             // surface parameters: barycentrics (b1, b2) for triangles
+  uint32_t prim = kNoPrimitive;  // primitive id (see Bvh: triangles first, then shapes, then planes)
+  float time = 0.0f;         // the ray's time, inherited by spawned rays
+
+  bool valid() const { return prim != kNoPrimitive; }
+};
+
+// A ray leaving the hit in direction dir (any length).
+inline Ray spawn_ray(const Hit& hit, const Vec3& dir) {
+  Ray r;
+  r.origin = offset_ray_origin(hit.p, hit.p_error, hit.ng, dir);
+  r.dir = dir;
+  r.tmax = kInfinity;
+  r.time = hit.time;
+  return r;
+}
+
+// A shadow ray from the hit toward a point: dir = point - origin, so t runs to 1 at the point.
+inline Ray spawn_ray_to(const Hit& hit, const Vec3& point) {
+  Ray r;
+  r.origin = offset_ray_origin(hit.p, hit.p_error, hit.ng, point - hit.p);
+  r.dir = point - r.origin;
+  r.tmax = 1.0f - kShadowEpsilon;
+  r.time = hit.time;
+  return r;
+}
+
+// A shadow ray between two surface points, both ends offset off their surfaces.
+inline Ray spawn_ray_to(const Hit& from, const Hit& to) {
+  Vec3 po = offset_ray_origin(from.p, from.p_error, from.ng, to.p - from.p);
+  Vec3 pt = offset_ray_origin(to.p, to.p_error, to.ng, po - to.p);
+  Ray r;
+  r.origin = po;
+  r.dir = pt - po;
+  r.tmax = 1.0f - kShadowEpsilon;
+  r.time = from.time;
+  return r;
+}
+
+}  // namespace ris

@@ -1,0 +1,103 @@
+#include "common/shapes/primitive.hpp"
+
+#include "common/shapes/offset.hpp"
+
+namespace ris {
+namespace {
+
+// The eight corners of a box, transformed.
+void transformed_corners(const Aabb& b, const Mat4& m, Vec3 out[8]) {
+  for (int i = 0; i < 8; ++i) {
+    Vec3 c((i & 1) ? b.hi.x : b.lo.x, (i & 2) ? b.hi.y : b.lo.y, (i & 4) ? b.hi.z : b.lo.z);
+    out[i] = Vec3(glm::dmat4(m) * glm::dvec4(glm::dvec3(c), 1.0));
+  }
+}
+
+// Grow a box outward by its own rounding (a few ulps of its coordinates).
+Aabb padded(Aabb b, float extra) {
+  Vec3 pad = gamma_bound(4) * glm::max(glm::abs(b.lo), glm::abs(b.hi)) + Vec3(extra);
+  b.lo -= pad;
+  b.hi += pad;
+  return b;
+}
+
+}  // namespace
+
+Aabb shape_bounds(const Shape& s) {
+  return std::visit([](const auto& shape) { return shape.bounds(); }, s);
+}
+
+bool intersect_shape(const Shape& s, const Ray& ray, float tmax, Hit& hit) {
+  return std::visit(
+      [&](const auto& shape) -> bool {
+        using T = std::decay_t<decltype(shape)>;
+        if constexpr (std::is_same_v<T, Triangle>) {
+          TriangleHit th;
+          if (!intersect_triangle(WatertightRay(ray), shape, tmax, th)) return false;
+          hit.t = th.t;
+          hit.p = triangle_point(shape, th, hit.p_error);
+          hit.ng = shape.normal();
+          hit.uv = Vec2(th.b1, th.b2);
+          hit.time = ray.time;
+          return true;
+        } else {
+          return shape.intersect(ray, tmax, hit);
+        }
+      },
+      s);
+}
+
+Aabb ShapePrimitive::world_bounds() const {
+  Aabb local = shape_bounds(shape);
+  if (local.empty()) return local;
+  Aabb out;
+  Vec3 corners[8];
+  if (!moves()) {
+    transformed_corners(local, to_world, corners);
+    for (const Vec3& c : corners) out.extend(c);
+    return padded(out, 0.0f);
+  }
+  Vec3 previous[8];
+  float max_step = 0.0f;
+  for (int k = 0; k <= kMotionSamples; ++k) {
+    transformed_corners(local, motion(float(k) / kMotionSamples), corners);
+    for (int i = 0; i < 8; ++i) {
+      out.extend(corners[i]);
+      if (k > 0) max_step = std::max(max_step, glm::length(corners[i] - previous[i]));
+      previous[i] = corners[i];
+    }
+  }
+  return padded(out, max_step);
+}
+
+bool intersect_transformed(const Shape& s, const glm::dmat4& object_to_world, const glm::dmat4& world_to_object,
+                           const Ray& ray, float tmax, Hit& hit) {
+  Ray local = ray;
+  local.origin = Vec3(world_to_object * glm::dvec4(glm::dvec3(ray.origin), 1.0));
+  local.dir = Vec3(world_to_object * glm::dvec4(glm::dvec3(ray.dir), 0.0));
+  Hit h;
+  if (!intersect_shape(s, local, tmax, h)) return false;
+
+  // Back to the world: p and its error through |M| (pbrt-v3 eq. 3.14, here with the product in
+  // double, so only the final rounding and the propagated object-space error remain).
+  glm::dvec3 po(h.p);
+  glm::dvec4 pw = object_to_world * glm::dvec4(po, 1.0);
+  Vec3 err(0.0f);
+  for (int i = 0; i < 3; ++i) {
+    double e = 0.0, mag = std::abs(object_to_world[3][i]);
+    for (int j = 0; j < 3; ++j) {
+      e += std::abs(object_to_world[j][i]) * h.p_error[j];
+      mag += std::abs(object_to_world[j][i] * po[j]);
+    }
+    err[i] = static_cast<float>((1.0 + gamma_bound(3)) * e + gamma_bound(3) * mag);
+  }
+  glm::dmat3 normal_matrix = glm::transpose(glm::dmat3(world_to_object));
+  hit = h;
+  hit.p = Vec3(pw);
+  hit.p_error = err;
+  hit.ng = Vec3(glm::normalize(normal_matrix * glm::dvec3(h.ng)));
+  hit.time = ray.time;
+  return true;
+}
+
+}  // namespace ris

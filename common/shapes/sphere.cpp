@@ -1,0 +1,113 @@
+#include "common/shapes/sphere.hpp"
+
+#include "common/shapes/offset.hpp"
+
+namespace ris {
+namespace {
+
+// The roots of |f + t d|^2 = r^2 in double. RTG ch. 7: the discriminant from the distance of the
+// line to the centre, b^2 - a c = a (r - |l|)(r + |l|) with l = f - (f.d / a) d, and the roots
+// q / a and c / q with q = -(b + sign(b) sqrt(disc)), which never subtract nearly equal numbers.
+bool sphere_roots(const DVec3& f, const DVec3& d, double r, double& t0, double& t1) {
+  double a = glm::dot(d, d);
+  double b = glm::dot(f, d);  // half of the usual b
+  DVec3 l = f - (b / a) * d;
+  double ll = glm::length(l);
+  double disc = a * (r - ll) * (r + ll);
+  if (disc < 0.0) return false;
+  double fl = glm::length(f);
+  double c = (fl - r) * (fl + r);
+  double q = -(b + std::copysign(std::sqrt(disc), b));
+  if (q == 0.0) return false;
+  t0 = c / q;
+  t1 = q / a;
+  if (t0 > t1) std::swap(t0, t1);
+  return true;
+}
+
+}  // namespace
+
+bool Sphere::intersect(const Ray& ray, float tmax, Hit& hit) const {
+  DVec3 c(center), f = DVec3(ray.origin) - c, d(ray.dir);
+  double t0, t1;
+  if (!sphere_roots(f, d, radius, t0, t1)) return false;
+  double t = t0 > 0.0 ? t0 : t1;
+  float tf = static_cast<float>(t);
+  if (!(tf > 0.0f) || !(tf < tmax)) return false;
+
+  // Re-project onto the sphere; the only errors left are the final float roundings of c + p.
+  DVec3 po = f + t * d;
+  po *= radius / glm::length(po);
+  hit.t = tf;
+  hit.p = Vec3(c + po);
+  hit.p_error = gamma_bound(3) * (glm::abs(center) + glm::abs(Vec3(po)));
+  hit.ng = Vec3(po / double(radius));
+  float phi = std::atan2(hit.ng.y, hit.ng.x);
+  if (phi < 0.0f) phi += 2.0f * kPi;
+  hit.uv = Vec2(phi * kInv2Pi, safe_acos(hit.ng.z) * kInvPi);
+  hit.time = ray.time;
+  return true;
+}
+
+ShapeSample Sphere::sample_area(Vec2 u) const {
+  float z = 1.0f - 2.0f * u.x;
+  float s = safe_sqrt(1.0f - z * z), phi = 2.0f * kPi * u.y;
+  ShapeSample out;
+  out.n = Vec3(s * std::cos(phi), s * std::sin(phi), z);
+  out.p = center + radius * out.n;
+  out.pdf = 1.0f / area();
+  return out;
+}
+
+ShapeSample Sphere::sample_solid_angle(const Vec3& ref, Vec2 u) const {
+  Vec3 to_c = center - ref;
+  float dc2 = glm::dot(to_c, to_c);
+  if (dc2 <= radius * radius) {
+    // Inside: area sampling, pdf_sa = pdf_area r^2 / |cos theta_light|.
+    ShapeSample s = sample_area(u);
+    Vec3 w = s.p - ref;
+    float d2 = glm::dot(w, w);
+    float cos_l = std::abs(glm::dot(s.n, w)) / std::sqrt(d2);
+    s.pdf = (d2 > 0.0f && cos_l > 0.0f) ? s.pdf * d2 / cos_l : 0.0f;
+    return s;
+  }
+  // The cone: cos theta uniform in [cos theta_max, 1] (pbrt-v4 Sphere::Sample).
+  float sin2_max = radius * radius / dc2;
+  float sin_max = std::sqrt(sin2_max);
+  float cos_max = safe_sqrt(1.0f - sin2_max);
+  float one_minus_cos_max = 1.0f - cos_max;
+  float cos_t = (cos_max - 1.0f) * u.x + 1.0f;
+  float sin2_t = 1.0f - cos_t * cos_t;
+  if (sin2_max < 0.00068523f) {  // below sin^2(1.5 deg): 1 - cos by its Taylor series
+    sin2_t = sin2_max * u.x;
+    cos_t = std::sqrt(1.0f - sin2_t);
+    one_minus_cos_max = sin2_max / 2.0f;
+  }
+  // The point of the sphere seen in that direction, by its angle alpha at the centre.
+  float cos_a = sin2_t / sin_max + cos_t * safe_sqrt(1.0f - sin2_t / sin2_max);
+  float sin_a = safe_sqrt(1.0f - cos_a * cos_a);
+  float phi = 2.0f * kPi * u.y;
+  Frame frame(glm::normalize(to_c));
+  ShapeSample s;
+  s.n = -frame.to_world(Vec3(sin_a * std::cos(phi), sin_a * std::sin(phi), cos_a));
+  s.p = center + radius * s.n;
+  s.pdf = 1.0f / (2.0f * kPi * one_minus_cos_max);
+  return s;
+}
+
+float Sphere::pdf_sa(const Vec3& ref, const Vec3& wi) const {
+  Vec3 to_c = center - ref;
+  float dc2 = glm::dot(to_c, to_c);
+  if (dc2 <= radius * radius) {
+    Ray r{ref, wi, kInfinity, 0.0f};
+    Hit h;
+    if (!intersect(r, kInfinity, h)) return 0.0f;
+    float cos_l = std::abs(glm::dot(h.ng, wi));
+    return cos_l > 0.0f ? h.t * h.t / (area() * cos_l) : 0.0f;
+  }
+  float sin2_max = radius * radius / dc2;
+  float one_minus_cos_max = sin2_max < 0.00068523f ? sin2_max / 2.0f : 1.0f - safe_sqrt(1.0f - sin2_max);
+  return 1.0f / (2.0f * kPi * one_minus_cos_max);
+}
+
+}  // namespace ris
