@@ -6,9 +6,30 @@ namespace {
 
 constexpr int kStackSize = 64;  // the build keeps every tree shallower than this
 
-// The slab test of a node, unrolled (common/shapes/bounds.hpp explains the robustness).
-inline bool hits_node(const BvhNode& node, const RaySlabs& r, float tmax) {
-  return slab_test(node.lo, node.hi, r, tmax);
+// The traversal loop (pbrt-v3 BVHAccel::Intersect): visit a node; if the ray meets its box (the
+// robust slab test of common/shapes/bounds.hpp), hand a leaf's range to leaf(first, count), or go
+// on to the child on the near side of the split axis and push the other. leaf may shrink tmax, and
+// returns true to stop (any hit).
+template <typename LeafFn>
+void traverse(const std::vector<BvhNode>& nodes, const RaySlabs& slabs, const float& tmax, LeafFn&& leaf) {
+  if (nodes.empty()) return;
+  uint32_t stack[kStackSize];
+  int sp = 0;
+  uint32_t index = 0;
+  for (;;) {
+    const BvhNode& node = nodes[index];
+    if (slab_test(node.lo, node.hi, slabs, tmax)) {
+      if (node.count == 0) {
+        bool far_first = slabs.neg[node.axis];
+        stack[sp++] = far_first ? index + 1 : node.offset;
+        index = far_first ? node.offset : index + 1;
+        continue;
+      }
+      if (leaf(node.offset, node.count)) return;
+    }
+    if (sp == 0) return;
+    index = stack[--sp];
+  }
 }
 
 }  // namespace
@@ -48,44 +69,24 @@ size_t Bvh::triangle_bytes() const {
   return tri_nodes_.size() * sizeof(BvhNode) + tris_.size() * sizeof(Triangle) + tri_ids_.size() * sizeof(uint32_t);
 }
 
-// The traversal loop (pbrt-v3 BVHAccel::Intersect): visit a node; if the ray meets its box, test a
-// leaf's primitives, or go on to the child on the near side of the split axis and push the other.
 template <bool kAnyHit>
 bool Bvh::trace_triangles(const Ray& ray, float& tmax, uint32_t& best, TriangleHit& best_hit) const {
-  if (tri_nodes_.empty()) return false;
   RaySlabs slabs(ray.origin, ray.dir);
   WatertightRay wray(ray);
-  uint32_t stack[kStackSize];
-  int sp = 0;
-  uint32_t index = 0;
   bool found = false;
-  for (;;) {
-    const BvhNode& node = tri_nodes_[index];
-    if (hits_node(node, slabs, tmax)) {
-      if (node.count == 0) {
-        if (slabs.neg[node.axis]) {
-          stack[sp++] = index + 1;
-          index = node.offset;
-        } else {
-          stack[sp++] = node.offset;
-          index = index + 1;
-        }
-        continue;
-      }
-      for (uint32_t i = node.offset, end = node.offset + node.count; i < end; ++i) {
-        TriangleHit h;
-        if (intersect_triangle(wray, tris_[i], tmax, h)) {
-          if constexpr (kAnyHit) return true;
-          found = true;
-          tmax = h.t;
-          best = i;
-          best_hit = h;
-        }
+  traverse(tri_nodes_, slabs, tmax, [&](uint32_t first, uint32_t count) {
+    for (uint32_t i = first; i < first + count; ++i) {
+      TriangleHit h;
+      if (intersect_triangle(wray, tris_[i], tmax, h)) {
+        found = true;
+        if (kAnyHit) return true;
+        tmax = h.t;
+        best = i;
+        best_hit = h;
       }
     }
-    if (sp == 0) break;
-    index = stack[--sp];
-  }
+    return false;
+  });
   return found;
 }
 
@@ -100,35 +101,22 @@ bool Bvh::intersect_primitive(uint32_t s, const Ray& ray, float tmax, Hit& hit) 
 
 template <bool kAnyHit>
 bool Bvh::trace_shapes(const Ray& ray, float& tmax, Hit& hit) const {
-  if (shape_nodes_.empty()) return false;
   RaySlabs slabs(ray.origin, ray.dir);
-  uint32_t stack[kStackSize];
-  int sp = 0;
-  uint32_t index = 0;
   bool found = false;
-  for (;;) {
-    const BvhNode& node = shape_nodes_[index];
-    if (hits_node(node, slabs, tmax)) {
-      if (node.count == 0) {
-        stack[sp++] = slabs.neg[node.axis] ? index + 1 : node.offset;
-        index = slabs.neg[node.axis] ? node.offset : index + 1;
-        continue;
-      }
-      for (uint32_t i = node.offset, end = node.offset + node.count; i < end; ++i) {
-        Hit h;
-        uint32_t s = shape_order_[i];
-        if (intersect_primitive(s, ray, tmax, h)) {
-          if constexpr (kAnyHit) return true;
-          found = true;
-          tmax = h.t;
-          hit = h;
-          hit.prim = num_triangles_ + s;
-        }
+  traverse(shape_nodes_, slabs, tmax, [&](uint32_t first, uint32_t count) {
+    for (uint32_t i = first; i < first + count; ++i) {
+      Hit h;
+      uint32_t s = shape_order_[i];
+      if (intersect_primitive(s, ray, tmax, h)) {
+        found = true;
+        if (kAnyHit) return true;
+        tmax = h.t;
+        hit = h;
+        hit.prim = num_triangles_ + s;
       }
     }
-    if (sp == 0) break;
-    index = stack[--sp];
-  }
+    return false;
+  });
   return found;
 }
 
