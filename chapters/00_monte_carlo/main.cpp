@@ -93,7 +93,7 @@ int main(int argc, char** argv) {
   for (const Experiment& ex : experiments) names.push_back(ex.name);
 
   std::string which = "all", stats;
-  int samples = 1 << 18, batches = 64;
+  int samples = 1 << 18, batches = 64, timing_runs = 3;
   uint64_t seed = 1;
   Cli cli("ch00_monte_carlo",
           "Monte Carlo integration: uniform, importance, stratified and MIS estimators on integrals "
@@ -104,6 +104,8 @@ int main(int argc, char** argv) {
               "independent batches for stratified estimators, whose samples are not independent "
               "(default 64)",
               2, 1 << 20);
+  cli.add_int("timing-runs", &timing_runs,
+              "time every estimator this often and keep the fastest (default 3); same result", 1, 100);
   cli.add_uint64("seed", &seed, "random seed (default 1); the table is a pure function of it");
   cli.add_string("stats", &stats, "write the measurements as JSON to this file");
   cli.parse(argc, argv);
@@ -113,7 +115,7 @@ int main(int argc, char** argv) {
   for (const Experiment& ex : experiments) {
     if (which != "all" && which != ex.name) continue;
     for (const EstimatorCase& c : ex.estimators)
-      results.push_back(run_estimator(ex, c, samples, batches, seed));
+      results.push_back(run_estimator(ex, c, samples, batches, seed, timing_runs));
   }
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

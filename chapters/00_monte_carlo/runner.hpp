@@ -11,6 +11,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -60,21 +61,27 @@ inline Pcg32 estimator_rng(const Experiment& ex, const EstimatorCase& c, uint64_
 }
 
 // Runs about `samples` samples of `c` (a whole number of units; at least one) and measures them.
+// The run is repeated `timing_runs` times with the same stream (so with the same result) and the
+// fastest time is kept: other processes on the machine only ever add time.
 inline Result run_estimator(const Experiment& ex, const EstimatorCase& c, int64_t samples,
-                            int batches, uint64_t seed) {
+                            int batches, uint64_t seed, int timing_runs = 1) {
   const int64_t unit = c.unit > 0 ? c.unit : std::max<int64_t>(1, samples / std::max(1, batches));
   const int64_t units = std::max<int64_t>(1, samples / unit);
-  Pcg32 rng = estimator_rng(ex, c, seed);
   RunningStats stats;  // over the unit estimates
   int64_t nonfinite = 0;
-  const auto start = std::chrono::steady_clock::now();
-  for (int64_t k = 0; k < units; ++k) {
-    const double v = c.estimate(rng, static_cast<int>(unit));
-    if (!std::isfinite(v)) ++nonfinite;
-    stats.add(v);
+  double seconds = std::numeric_limits<double>::infinity();
+  for (int t = 0; t < std::max(1, timing_runs); ++t) {
+    Pcg32 rng = estimator_rng(ex, c, seed);
+    stats = RunningStats();
+    nonfinite = 0;
+    const auto start = std::chrono::steady_clock::now();
+    for (int64_t k = 0; k < units; ++k) {
+      const double v = c.estimate(rng, static_cast<int>(unit));
+      if (!std::isfinite(v)) ++nonfinite;
+      stats.add(v);
+    }
+    seconds = std::min(seconds, std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
   }
-  const double seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
   Result r;
   r.experiment = ex.name;
