@@ -16,6 +16,7 @@ camera {
   orthographic
   location <0.5, 0.5, 0.5>
   look_at  <0.5, 0, 0.5>
+  direction -y
   sky z
   right x
   up z
