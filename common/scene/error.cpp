@@ -1,0 +1,57 @@
+#include "common/scene/error.hpp"
+
+#include <sstream>
+
+namespace ris {
+
+namespace {
+std::string line_of(const std::string& text, int line) {
+  int current = 1;
+  size_t begin = 0;
+  while (current < line && begin < text.size()) {
+    size_t nl = text.find('\n', begin);
+    if (nl == std::string::npos) return {};
+    begin = nl + 1;
+    ++current;
+  }
+  size_t end = text.find('\n', begin);
+  std::string s = text.substr(begin, end == std::string::npos ? std::string::npos : end - begin);
+  if (!s.empty() && s.back() == '\r') s.pop_back();
+  return s;
+}
+
+std::string what_text(const std::string& file, int line, int col, const std::string& message) {
+  return file + ":" + std::to_string(line) + ":" + std::to_string(col) + ": error: " + message;
+}
+}  // namespace
+
+SceneError::SceneError(std::string file, int line, int col, std::string message, std::string line_text,
+                       std::vector<std::string> include_chain)
+    : std::runtime_error(what_text(file, line, col, message)),
+      file_(std::move(file)),
+      line_(line),
+      col_(col),
+      message_(std::move(message)),
+      line_text_(std::move(line_text)),
+      chain_(std::move(include_chain)) {}
+
+SceneError::SceneError(const sdl::SourcePos& pos, const std::string& message)
+    : SceneError(pos.file ? pos.file->path : std::string("<scene>"), pos.line, pos.col, message,
+                 pos.file ? line_of(pos.file->text, pos.line) : std::string(),
+                 pos.file ? pos.file->included_from : std::vector<std::string>{}) {}
+
+std::string format_scene_error(const SceneError& e) {
+  std::ostringstream out;
+  out << e.what() << "\n";
+  if (!e.line_text().empty()) {
+    out << "  " << e.line_text() << "\n  ";
+    // Keep tabs so that the caret lines up under the offending column.
+    for (int i = 0; i + 1 < e.column() && i < static_cast<int>(e.line_text().size()); ++i)
+      out << (e.line_text()[i] == '\t' ? '\t' : ' ');
+    out << "^\n";
+  }
+  for (const auto& where : e.include_chain()) out << "  included from " << where << "\n";
+  return out.str();
+}
+
+}  // namespace ris

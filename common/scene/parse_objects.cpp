@@ -1,0 +1,548 @@
+// parse_objects: objects, object modifiers, textures, light sources and ris.inc's lights
+// (POV-Ray 3.4.4-3.4.7; grammar in references/povray-semantics.md § 8).
+#include <cmath>
+
+#include "common/scene/parser_impl.hpp"
+
+namespace ris::sdl {
+
+bool Parser::at_object_start() {
+  const Token& t = peek();
+  if (t.kind != Token::Kind::Ident) return false;
+  return is_object_keyword(t.text) || t.text == "RectLight" || t.text == "SphereLight" || t.text == "PointLight";
+}
+
+bool Parser::parse_transform(Transforms& ops) {
+  const Token& t = peek();
+  TransformOp op;
+  if (t.is_ident("translate")) op.kind = TransformOp::Kind::Translate;
+  else if (t.is_ident("rotate")) op.kind = TransformOp::Kind::Rotate;
+  else if (t.is_ident("scale")) op.kind = TransformOp::Kind::Scale;
+  else if (t.is_ident("matrix")) op.kind = TransformOp::Kind::Matrix;
+  else if (t.is_ident("transform")) fail_here("transform { } is outside the ris subset (write translate/rotate/scale)");
+  else return false;
+  op.pos = take().pos;
+  if (op.kind == TransformOp::Kind::Matrix) {
+    expect_punct("<", "after matrix");
+    for (int k = 0; k < 12; ++k) {
+      if (k > 0) expect_punct(",", "between the 12 matrix entries");
+      op.args.push_back(parse_expr());
+    }
+    expect_punct(">", "after the 12 matrix entries");
+  } else {
+    op.args.push_back(parse_expr());
+  }
+  transform_matrix(op, 0.0);  // reports bad arguments (scale 0, a 5-vector) where they are written
+  ops.push_back(std::move(op));
+  return true;
+}
+
+Color5 Parser::parse_pigment_body() {
+  Depth guard(*this, peek().pos);
+  expect_punct("{", "after pigment");
+  Color5 c{};
+  if (peek().kind == Token::Kind::Ident) {
+    const std::string& w = peek().text;
+    static const char* const kPatterns[] = {"checker", "bozo", "gradient", "image_map", "marble", "wood",
+                                            "agate", "granite", "spotted", "hexagon", "brick", "radial",
+                                            "color_map", "colour_map", "pigment_map", "leopard", "onion"};
+    for (const char* p : kPatterns)
+      if (w == p) fail_here(std::string("pigment pattern '") + p + "' is outside the ris subset (solid colours only)");
+    if (const Symbol* s = lookup(w); s && s->kind == Symbol::Kind::Pigment) {
+      take();
+      c = s->pigment;
+      expect_punct("}", "to close pigment");
+      return c;
+    }
+  }
+  if (!peek().is_punct("}")) c = parse_color_value("a pigment colour");
+  expect_punct("}", "to close pigment (only a solid colour is supported)");
+  return c;
+}
+
+Finish Parser::parse_finish_body() {
+  Depth guard(*this, peek().pos);
+  expect_punct("{", "after finish");
+  Finish f = default_finish_;
+  if (peek().kind == Token::Kind::Ident)
+    if (const Symbol* s = lookup(peek().text); s && s->kind == Symbol::Kind::Finish) {
+      take();
+      f = s->finish;
+    }
+  bool diffuse_albedo = false;
+  for (;;) {
+    if (accept_punct("}")) break;
+    Token k = expect_ident("a finish item");
+    const std::string& w = k.text;
+    if (w == "ambient") {
+      parse_color_value("ambient");  // not physical: ignored (DESIGN.md)
+    } else if (w == "emission") {
+      f.emission = parse_color_value("emission");
+    } else if (w == "diffuse") {
+      diffuse_albedo = accept_ident("albedo");
+      f.diffuse = parse_float("diffuse");
+      if (accept_punct(",")) {
+        parse_float("back-side diffuse");
+        warn(k.pos, "the second (back-side) diffuse value is ignored");
+      }
+    } else if (w == "brilliance") {
+      f.brilliance = parse_float("brilliance");
+      if (f.brilliance != 1.0) warn(k.pos, "brilliance is not Lambertian: ignored (ris uses brilliance 1)");
+    } else if (w == "phong") {
+      accept_ident("albedo");  // the value is the energy-conserving lobe's Ks either way
+      f.phong = parse_float("phong");
+    } else if (w == "phong_size") {
+      f.phong_size = parse_float("phong_size");
+    } else if (w == "specular" || w == "roughness") {
+      if (w == "specular") accept_ident("albedo");
+      double v = parse_float(w.c_str());
+      if (w == "specular") f.specular = v;
+      warn(k.pos, w + " (Blinn highlight) ignored: use phong for a glossy lobe");
+    } else if (w == "metallic") {
+      if (peek().kind == Token::Kind::Number) parse_float("metallic");
+      f.metallic = true;
+      warn(k.pos, "metallic ignored");
+    } else if (w == "conserve_energy") {
+      f.conserve_energy = true;
+    } else if (w == "reflection") {
+      if (accept_punct("{")) {
+        f.reflection_max = parse_color_value("reflection");
+        f.reflection_min = f.reflection_max;
+        if (accept_punct(",")) {
+          f.reflection_min = f.reflection_max;
+          f.reflection_max = parse_color_value("reflection maximum");
+        } else if (peek().kind != Token::Kind::Ident && !peek().is_punct("}")) {
+          f.reflection_min = f.reflection_max;
+          f.reflection_max = parse_color_value("reflection maximum");
+        }
+        for (;;) {
+          if (accept_punct("}")) break;
+          Token r = expect_ident("a reflection item (fresnel, falloff, metallic, exponent)");
+          if (r.text == "fresnel") f.fresnel = parse_optional_bool();
+          else if (r.text == "falloff") f.reflection_falloff = parse_float("falloff");
+          else if (r.text == "metallic") {
+            if (peek().kind == Token::Kind::Number) parse_float("metallic");
+            warn(r.pos, "reflection metallic ignored");
+          } else if (r.text == "exponent") {
+            parse_float("exponent");
+            warn(r.pos, "reflection exponent ignored (not physical)");
+          } else {
+            fail(r.pos, "unknown reflection item " + describe(r));
+          }
+        }
+      } else {
+        f.reflection_max = parse_color_value("reflection");
+        f.reflection_min = f.reflection_max;
+      }
+    } else if (w == "crand" || w == "irid" || w == "subsurface") {
+      fail(k.pos, "finish item '" + w + "' is outside the ris subset");
+    } else {
+      fail(k.pos, "unknown finish item " + describe(k));
+    }
+  }
+  // POV-Ray 3.7 Parse_Finish: `diffuse albedo` multiplies diffuse by (brilliance + 1) / 2.
+  if (diffuse_albedo) f.diffuse *= (f.brilliance + 1.0) / 2.0;
+  return f;
+}
+
+Interior Parser::parse_interior_body() {
+  Depth guard(*this, peek().pos);
+  expect_punct("{", "after interior");
+  Interior in;
+  if (peek().kind == Token::Kind::Ident)
+    if (const Symbol* s = lookup(peek().text); s && s->kind == Symbol::Kind::Interior) {
+      take();
+      in = s->interior;
+    }
+  for (;;) {
+    if (accept_punct("}")) break;
+    Token k = expect_ident("an interior item");
+    if (k.text == "ior") {
+      SourcePos pos = peek().pos;
+      in.ior = parse_float("ior");
+      if (!(in.ior > 0.0)) fail(pos, "ior must be positive");
+    } else if (k.text == "dispersion" || k.text == "fade_distance" || k.text == "fade_power" || k.text == "caustics") {
+      parse_float(k.text.c_str());
+      warn(k.pos, "interior " + k.text + " ignored");
+    } else if (k.text == "fade_color" || k.text == "fade_colour") {
+      parse_color_value("fade_color");
+      warn(k.pos, "interior fade_color ignored");
+    } else {
+      fail(k.pos, "interior item " + describe(k) + " is outside the ris subset (ior)");
+    }
+  }
+  return in;
+}
+
+Texture Parser::parse_texture_body() {
+  Depth guard(*this, peek().pos);
+  expect_punct("{", "after texture");
+  Texture t;
+  if (peek().kind == Token::Kind::Ident)
+    if (const Symbol* s = lookup(peek().text)) {
+      if (s->kind != Symbol::Kind::Texture) fail_here("'" + peek().text + "' is not a texture");
+      take();
+      t = s->texture;
+    }
+  for (;;) {
+    if (accept_punct("}")) break;
+    Token k = expect_ident("pigment or finish in a texture");
+    if (k.text == "pigment") t.pigment = parse_pigment_body();
+    else if (k.text == "finish") t.finish = parse_finish_body();
+    else if (k.text == "normal") fail(k.pos, "normal { } (bump mapping) is outside the ris subset");
+    else fail(k.pos, "texture item " + describe(k) + " is outside the ris subset (pigment, finish)");
+  }
+  return t;
+}
+
+bool Parser::parse_modifier(Node& n) {
+  if (parse_transform(n.transforms)) return true;
+  const Token& t = peek();
+  if (t.kind != Token::Kind::Ident) return false;
+  const std::string w = t.text;
+  if (w == "texture") {
+    take();
+    n.texture = parse_texture_body();
+  } else if (w == "pigment") {
+    take();
+    if (!n.texture) n.texture = Texture{};
+    n.texture->pigment = parse_pigment_body();
+  } else if (w == "finish") {
+    take();
+    if (!n.texture) n.texture = Texture{};
+    n.texture->finish = parse_finish_body();
+  } else if (w == "interior") {
+    take();
+    n.interior = parse_interior_body();
+  } else if (w == "no_shadow") {
+    take();
+    n.no_shadow = true;
+  } else if (w == "hollow" || w == "double_illuminate" || w == "sturm" || w == "no_radiosity") {
+    Token k = take();
+    if (w == "hollow") parse_optional_bool();
+    if (w != "hollow") warn(k.pos, w + " ignored");
+  } else if (w == "normal") {
+    fail_here("normal { } (bump mapping) is outside the ris subset");
+  } else if (w == "inverse" || w == "clipped_by" || w == "bounded_by" || w == "material" || w == "photons" ||
+             w == "no_image" || w == "no_reflection" || w == "open") {
+    fail_here("object modifier '" + w + "' is outside the ris subset");
+  } else {
+    return false;
+  }
+  return true;
+}
+
+void Parser::parse_modifiers(Node& n) {
+  while (!peek().is_punct("}")) {
+    if (!parse_modifier(n)) fail_here("expected an object modifier or '}', found " + describe(peek()));
+  }
+}
+
+NodePtr Parser::parse_light_source(const Token& kw) {
+  auto n = std::make_shared<Node>();
+  n->kind = Node::Kind::Light;
+  n->keyword = kw.text;
+  n->pos = kw.pos;
+  expect_punct("{", "after light_source");
+  LightSpec l;
+  bool copied = false;
+  if (peek().kind == Token::Kind::Ident)
+    if (const Symbol* s = lookup(peek().text); s && s->kind == Symbol::Kind::Object) {
+      if (s->node->kind != Node::Kind::Light) fail_here("'" + peek().text + "' is not a light_source");
+      take();
+      *n = *s->node;
+      l = *n->light;
+      copied = true;
+    }
+  if (!copied) {
+    l.location = parse_vec3("the light location");
+    skip_comma();
+    l.color = parse_color_value("the light colour");
+  }
+  for (;;) {
+    if (peek().is_punct("}")) break;
+    if (parse_transform(n->transforms)) continue;
+    Token k = expect_ident("a light_source item");
+    const std::string& w = k.text;
+    if (w == "spotlight") {
+      l.kind = LightSpec::Kind::Spot;
+      l.radius = 30.0, l.falloff = 45.0, l.tightness = 0.0;  // parse.cpp: spotlight resets these
+    } else if (w == "parallel") {
+      l.kind = LightSpec::Kind::Parallel;
+    } else if (w == "point_at") {
+      l.point_at = parse_vec3("point_at");
+    } else if (w == "radius") {
+      l.radius = parse_float("radius");
+    } else if (w == "falloff") {
+      l.falloff = parse_float("falloff");
+    } else if (w == "tightness") {
+      l.tightness = parse_float("tightness");
+    } else if (w == "fade_distance") {
+      l.fade_distance = parse_float("fade_distance");
+    } else if (w == "fade_power") {
+      l.fade_power = parse_float("fade_power");
+    } else if (w == "shadowless") {
+      l.shadowless = true;
+    } else if (w == "area_light") {
+      l.area = true;
+      l.axis1 = parse_vec3("area_light axis 1");
+      skip_comma();
+      l.axis2 = parse_vec3("area_light axis 2");
+      skip_comma();
+      l.size1 = static_cast<int>(parse_count("area_light size 1", 1, 1024));
+      skip_comma();
+      l.size2 = static_cast<int>(parse_count("area_light size 2", 1, 1024));
+    } else if (w == "jitter") {
+      l.jitter = true;
+    } else if (w == "adaptive") {
+      l.adaptive = static_cast<int>(parse_count("adaptive", 0, 100));
+    } else if (w == "circular") {
+      l.circular = true;
+    } else if (w == "orient") {
+      l.orient = true;
+    } else if (w == "area_illumination") {
+      l.area_illumination = parse_optional_bool();
+    } else if (w == "looks_like") {
+      expect_punct("{", "after looks_like");
+      if (!at_object_start()) fail_here("expected an object in looks_like { }, found " + describe(peek()));
+      n->looks_like = parse_object();
+      expect_punct("}", "to close looks_like");
+    } else if (w == "media_attenuation" || w == "media_interaction") {
+      parse_optional_bool();
+      warn(k.pos, w + " ignored");
+    } else if (w == "cylinder" || w == "projected_through" || w == "photons") {
+      fail(k.pos, "light_source item '" + w + "' is outside the ris subset");
+    } else {
+      fail(k.pos, "unknown light_source item " + describe(k));
+    }
+  }
+  take();
+  if (l.orient && !(l.circular && l.size1 == l.size2 && l.size1 > 1 &&
+                    glm::length(l.axis1) == glm::length(l.axis2))) {
+    warn(kw.pos, "orient needs circular, equal axes and equal sizes above 1: ignored (as POV-Ray)");
+    l.orient = false;
+  }
+  if (l.area && glm::length(glm::cross(l.axis1, l.axis2)) == 0.0 && l.size1 > 1 && l.size2 > 1)
+    fail(kw.pos, "area_light axes must not be parallel");
+  n->light = std::make_shared<const LightSpec>(l);
+  return n;
+}
+
+// ris.inc's lights, known natively (DESIGN.md): RectLight(Center, Edge1, Edge2, Le),
+// SphereLight(Center, Radius, Le), PointLight(Position, I).
+NodePtr Parser::parse_ris_light(const Token& kw) {
+  if (!ris_inc_) fail(kw.pos, kw.text + " is defined by ris.inc: add #include \"ris.inc\" first");
+  auto n = std::make_shared<Node>();
+  n->keyword = kw.text;
+  n->pos = kw.pos;
+  expect_punct("(", ("after " + kw.text).c_str());
+  n->points.push_back(parse_vec3("the light position"));
+  expect_punct(",", "between the arguments");
+  if (kw.text == "RectLight") {
+    n->kind = Node::Kind::RectLight;
+    n->points.push_back(parse_vec3("Edge1"));
+    expect_punct(",", "between the arguments");
+    n->points.push_back(parse_vec3("Edge2"));
+    if (glm::length(glm::cross(n->points[1], n->points[2])) == 0.0) fail(kw.pos, "RectLight edges are parallel or zero");
+  } else if (kw.text == "SphereLight") {
+    n->kind = Node::Kind::SphereLight;
+    SourcePos pos = peek().pos;
+    n->a = parse_float("Radius");
+    if (!(n->a > 0.0)) fail(pos, "SphereLight radius must be positive");
+  } else {
+    n->kind = Node::Kind::PointLight;
+  }
+  expect_punct(",", "between the arguments");
+  SourcePos cpos = peek().pos;
+  Color5 c = parse_color_value(kw.text == "PointLight" ? "the intensity" : "the radiance");
+  c[3] = c[4] = 0.0;
+  for (int i = 0; i < 3; ++i)
+    if (c[i] < 0.0) fail(cpos, kw.text + ": negative emission");
+  n->color = c;
+  expect_punct(")", ("to close " + kw.text + "(").c_str());
+  return n;
+}
+
+NodePtr Parser::parse_object() {
+  Token kw = take();
+  Depth guard(*this, kw.pos);
+  count(kw.text);
+  const std::string& w = kw.text;
+  if (w == "RectLight" || w == "SphereLight" || w == "PointLight") return parse_ris_light(kw);
+  if (w == "light_source") return parse_light_source(kw);
+  auto n = std::make_shared<Node>();
+  n->keyword = w;
+  n->pos = kw.pos;
+  expect_punct("{", ("after " + w).c_str());
+  auto comma = [&] { expect_punct(",", ("between the items of " + w).c_str()); };
+  if (w == "sphere") {
+    n->kind = Node::Kind::Sphere;
+    n->center = parse_expr();
+    comma();
+    n->radius = parse_expr();
+  } else if (w == "box") {
+    n->kind = Node::Kind::Box;
+    n->points.push_back(parse_vec3("a box corner"));
+    comma();
+    n->points.push_back(parse_vec3("a box corner"));
+  } else if (w == "plane") {
+    n->kind = Node::Kind::Plane;
+    SourcePos pos = peek().pos;
+    n->points.push_back(parse_vec3("the plane normal"));
+    if (glm::length(n->points[0]) == 0.0) fail(pos, "the plane normal is a zero vector");
+    comma();
+    n->a = parse_float("the plane offset");
+  } else if (w == "disc") {
+    n->kind = Node::Kind::Disc;
+    n->points.push_back(parse_vec3("the disc centre"));
+    comma();
+    SourcePos pos = peek().pos;
+    n->points.push_back(parse_vec3("the disc normal"));
+    if (glm::length(n->points[1]) == 0.0) fail(pos, "the disc normal is a zero vector");
+    comma();
+    n->a = parse_float("the disc radius");
+    if (accept_punct(",")) n->b = parse_float("the disc hole radius");
+  } else if (w == "triangle" || w == "smooth_triangle") {
+    bool smooth = w == "smooth_triangle";
+    n->kind = smooth ? Node::Kind::SmoothTriangle : Node::Kind::Triangle;
+    for (int k = 0; k < 3; ++k) {
+      if (k > 0) comma();
+      n->points.push_back(parse_vec3("a triangle vertex"));
+      if (smooth) {
+        comma();
+        n->normals.push_back(parse_vec3("a triangle normal"));
+      }
+    }
+  } else if (w == "polygon") {
+    n->kind = Node::Kind::Polygon;
+    long count = parse_count("the number of polygon points", 3, kMaxItems);
+    for (long k = 0; k < count; ++k) {
+      if (peek().is_punct("}"))
+        fail_here("polygon: " + std::to_string(count) + " points announced, " + std::to_string(k) + " given");
+      comma();
+      n->points.push_back(parse_vec3("a polygon point"));
+    }
+  } else if (w == "mesh") {
+    n->kind = Node::Kind::Mesh;
+    while (peek().is_ident("triangle") || peek().is_ident("smooth_triangle")) {
+      Token t = take();
+      Depth inner(*this, t.pos);
+      bool smooth = t.text == "smooth_triangle";
+      expect_punct("{", ("after " + t.text).c_str());
+      MeshFace f;
+      for (int k = 0; k < 3; ++k) {
+        if (k > 0) comma();
+        f.v[k] = static_cast<int>(n->points.size());
+        n->points.push_back(parse_vec3("a mesh vertex"));
+        if (smooth) {
+          comma();
+          f.n[k] = static_cast<int>(n->normals.size());
+          n->normals.push_back(parse_vec3("a mesh normal"));
+        }
+      }
+      if (accept_ident("texture")) {
+        expect_punct("{", "after texture");
+        Token id = expect_ident("a declared texture (mesh triangles take texture { IDENT })");
+        const Symbol* s = lookup(id.text);
+        if (!s || s->kind != Symbol::Kind::Texture) fail(id.pos, "'" + id.text + "' is not a declared texture");
+        f.texture = static_cast<int>(n->mesh_textures.size());
+        n->mesh_textures.push_back(s->texture);
+        expect_punct("}", "to close texture");
+      }
+      expect_punct("}", ("to close " + t.text).c_str());
+      if (static_cast<long>(n->faces.size()) >= kMaxItems) fail(t.pos, "too many mesh triangles");
+      n->faces.push_back(f);
+    }
+    if (n->faces.empty()) fail(kw.pos, "mesh has no triangles");
+    if (accept_ident("inside_vector")) parse_vec3("inside_vector");
+  } else if (w == "mesh2") {
+    n->kind = Node::Kind::Mesh;
+    auto list = [&](const char* name, auto&& item) {
+      Token t = expect_ident(name);
+      if (t.text != name) fail(t.pos, std::string("expected ") + name + ", found " + describe(t));
+      expect_punct("{", ("after " + t.text).c_str());
+      long count = parse_count("the item count", 0, kMaxItems);
+      for (long k = 0; k < count; ++k) {
+        if (peek().is_punct("}"))
+          fail_here(t.text + ": " + std::to_string(count) + " items announced, " + std::to_string(k) + " given");
+        skip_comma();
+        item();
+      }
+      expect_punct("}", ("to close " + t.text + " (more items than announced?)").c_str());
+      return count;
+    };
+    auto index3 = [&](long limit, const char* what) {
+      SourcePos pos = peek().pos;
+      DVec3 v = parse_vec3(what);
+      std::array<int, 3> r{};
+      for (int k = 0; k < 3; ++k) {
+        if (v[k] != std::floor(v[k]) || v[k] < 0 || v[k] >= static_cast<double>(limit))
+          fail(pos, std::string(what) + " " + std::to_string(v[k]) + " is not an index in [0, " +
+                        std::to_string(limit) + ")");
+        r[k] = static_cast<int>(v[k]);
+      }
+      return r;
+    };
+    list("vertex_vectors", [&] { n->points.push_back(parse_vec3("a vertex")); });
+    if (peek().is_ident("normal_vectors")) list("normal_vectors", [&] { n->normals.push_back(parse_vec3("a normal")); });
+    if (peek().is_ident("uv_vectors") || peek().is_ident("texture_list"))
+      fail_here(peek().text + " is outside the ris subset");
+    long nv = static_cast<long>(n->points.size());
+    list("face_indices", [&] {
+      MeshFace f;
+      f.v = index3(nv, "vertex index");
+      if (peek().is_punct(",") && peek2().kind == Token::Kind::Number)
+        fail_here("per-face texture indices need texture_list, which is outside the ris subset");
+      n->faces.push_back(f);
+    });
+    long nn = static_cast<long>(n->normals.size());
+    if (peek().is_ident("normal_indices")) {
+      size_t face = 0;
+      long count = list("normal_indices", [&] {
+        std::array<int, 3> idx = index3(nn, "normal index");
+        if (face < n->faces.size()) n->faces[face].n = idx;
+        ++face;
+      });
+      if (count != static_cast<long>(n->faces.size()))
+        fail(kw.pos, "mesh2: normal_indices has " + std::to_string(count) + " entries for " +
+                         std::to_string(n->faces.size()) + " faces");
+    } else if (nn > 0) {
+      // Without normal_indices POV-Ray indexes the normals with the vertex indices.
+      if (nn != nv) fail(kw.pos, "mesh2: normal_vectors without normal_indices must match vertex_vectors in count");
+      for (auto& f : n->faces) f.n = f.v;
+    }
+    if (n->faces.empty()) fail(kw.pos, "mesh2 has no faces");
+    if (accept_ident("inside_vector")) parse_vec3("inside_vector");
+  } else if (w == "union") {
+    n->kind = Node::Kind::Union;
+    for (;;) {
+      if (peek().is_punct("}")) break;
+      if (parse_directive()) continue;
+      if (at_object_start()) {
+        n->children.push_back(parse_object());
+        continue;
+      }
+      if (parse_modifier(*n)) continue;
+      if (peek().kind == Token::Kind::Ident && lookup(peek().text))
+        fail_here("a declared object inside a union is written object { " + peek().text + " }");
+      fail_here("expected an object, a modifier or '}' in union, found " + describe(peek()));
+    }
+    if (n->children.empty()) fail(kw.pos, "union has no objects");
+  } else if (w == "object") {
+    n->kind = Node::Kind::Reference;
+    if (at_object_start()) {
+      n->children.push_back(parse_object());
+    } else {
+      Token id = expect_ident("a declared object in object { }");
+      const Symbol* s = lookup(id.text);
+      if (!s) fail(id.pos, "undeclared identifier '" + id.text + "'");
+      if (s->kind != Symbol::Kind::Object) fail(id.pos, "'" + id.text + "' is not an object");
+      n->children.push_back(s->node);
+    }
+  }
+  parse_modifiers(*n);
+  take();
+  return n;
+}
+
+}  // namespace ris::sdl

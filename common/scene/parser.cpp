@@ -1,0 +1,638 @@
+// parser: tokens, statements, directives (#version #declare #local #include #default #undef),
+// expressions and colours (manual 3.3.1.5-7), camera and global_settings.
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include "common/scene/camera_build.hpp"
+#include "common/scene/colors.hpp"
+#include "common/scene/parser_impl.hpp"
+
+namespace ris::sdl {
+
+namespace {
+const std::set<std::string>& object_keywords() {
+  static const std::set<std::string> k = {"sphere", "box", "plane", "disc", "triangle", "smooth_triangle",
+                                          "polygon", "mesh", "mesh2", "union", "object", "light_source"};
+  return k;
+}
+
+// Constructs POV-Ray has and the subset leaves out: named in the error rather than "unknown".
+const char* unsupported_reason(const std::string& w) {
+  static const std::map<std::string, const char*> k = {
+      {"difference", "CSG difference is outside the ris subset (only union)"},
+      {"intersection", "CSG intersection is outside the ris subset (only union)"},
+      {"merge", "CSG merge is outside the ris subset (only union)"},
+      {"cylinder", "the cylinder object is outside the ris subset"},
+      {"cone", "the cone object is outside the ris subset"},
+      {"torus", "the torus object is outside the ris subset"},
+      {"text", "the text object is outside the ris subset"},
+      {"isosurface", "isosurfaces are outside the ris subset"},
+      {"blob", "blobs are outside the ris subset"},
+      {"height_field", "height fields are outside the ris subset"},
+      {"lathe", "lathe is outside the ris subset"},
+      {"prism", "prism is outside the ris subset"},
+      {"sor", "sor is outside the ris subset"},
+      {"superellipsoid", "superellipsoid is outside the ris subset"},
+      {"sphere_sweep", "sphere_sweep is outside the ris subset"},
+      {"quadric", "quadric is outside the ris subset"},
+      {"background", "background is outside the ris subset (use an emitter)"},
+      {"sky_sphere", "sky_sphere is outside the ris subset (use an emitter)"},
+      {"fog", "fog is outside the ris subset"},
+      {"media", "media is outside the ris subset"},
+      {"rainbow", "rainbow is outside the ris subset"},
+      {"photons", "photons are outside the ris subset"},
+  };
+  auto it = k.find(w);
+  return it == k.end() ? nullptr : it->second;
+}
+
+bool is_reserved(const std::string& w) {
+  static const std::set<std::string> k = {
+      "x", "y", "z", "pi", "clock", "image_width", "image_height", "true", "false", "on", "off", "yes", "no",
+      "rgb", "rgbf", "rgbt", "rgbft", "srgb", "color", "colour", "red", "green", "blue", "filter", "transmit",
+      "camera", "global_settings", "texture", "pigment", "finish", "interior", "translate", "rotate", "scale",
+      "matrix"};
+  Builtin f;
+  int n;
+  return k.count(w) || object_keywords().count(w) || unsupported_reason(w) || find_builtin(w, f, n);
+}
+
+double srgb_to_linear(double c) { return c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4); }
+}  // namespace
+
+bool is_object_keyword(const std::string& w) { return object_keywords().count(w) > 0; }
+
+// ---- tokens -----------------------------------------------------------------------------------
+
+const Token& Parser::peek() {
+  while (frames_.size() > 1 && frames_.back().tokens[frames_.back().i].kind == Token::Kind::End) frames_.pop_back();
+  return frames_.back().tokens[frames_.back().i];
+}
+
+const Token& Parser::peek2() {
+  peek();
+  const Frame& f = frames_.back();
+  return f.tokens[std::min(f.i + 1, f.tokens.size() - 1)];
+}
+
+Token Parser::take() {
+  Token t = peek();
+  if (t.kind != Token::Kind::End) ++frames_.back().i;
+  return t;
+}
+
+Token Parser::expect_punct(const char* p, const char* context) {
+  if (!peek().is_punct(p)) fail_here(std::string("expected '") + p + "' " + context + ", found " + describe(peek()));
+  return take();
+}
+
+Token Parser::expect_ident(const char* context) {
+  if (peek().kind != Token::Kind::Ident) fail_here(std::string("expected ") + context + ", found " + describe(peek()));
+  return take();
+}
+
+bool Parser::accept_punct(const char* p) {
+  if (!peek().is_punct(p)) return false;
+  take();
+  return true;
+}
+
+bool Parser::accept_ident(const char* w) {
+  if (!peek().is_ident(w)) return false;
+  take();
+  return true;
+}
+
+void Parser::fail(const SourcePos& pos, const std::string& message) const { throw SceneError(pos, message); }
+
+void Parser::warn(const SourcePos& pos, const std::string& message) {
+  std::string where = pos.file ? pos.file->path : std::string("<scene>");
+  out_.warnings.push_back(where + ":" + std::to_string(pos.line) + ":" + std::to_string(pos.col) + ": warning: " + message);
+}
+
+void Parser::count(const std::string& keyword) {
+  for (auto& [k, n] : out_.counts)
+    if (k == keyword) {
+      ++n;
+      return;
+    }
+  out_.counts.emplace_back(keyword, 1);
+}
+
+Parser::Depth::Depth(Parser& parser, const SourcePos& pos) : p(parser) {
+  if (++p.depth_ > kMaxNesting) {
+    --p.depth_;
+    throw SceneError(pos, "nesting deeper than " + std::to_string(kMaxNesting) + " levels");
+  }
+}
+
+// ---- symbols ----------------------------------------------------------------------------------
+
+const Symbol* Parser::lookup(const std::string& name) const {
+  for (auto f = frames_.rbegin(); f != frames_.rend(); ++f) {
+    auto it = f->locals.find(name);
+    if (it != f->locals.end()) return &it->second;
+  }
+  auto it = globals_.find(name);
+  return it == globals_.end() ? nullptr : &it->second;
+}
+
+void Parser::declare(const std::string& name, Symbol s, bool local, const SourcePos& pos) {
+  if (is_reserved(name)) fail(pos, "'" + name + "' is a reserved word and cannot be declared");
+  // #local in the main file is the same as #declare (POV-Ray 3.3.2.2.2).
+  if (local && frames_.size() > 1) frames_.back().locals[name] = std::move(s);
+  else globals_[name] = std::move(s);
+}
+
+// ---- expressions ------------------------------------------------------------------------------
+
+namespace {
+int member_index(const std::string& m) {
+  static const std::map<std::string, int> k = {{"x", 0}, {"u", 0}, {"red", 0},    {"y", 1},        {"v", 1},
+                                               {"green", 1}, {"z", 2}, {"blue", 2}, {"filter", 3},   {"f", 3},
+                                               {"transmit", 4}, {"t", 4}};
+  auto it = k.find(m);
+  return it == k.end() ? -1 : it->second;
+}
+}  // namespace
+
+ExprPtr Parser::parse_expr() {
+  Depth guard(*this, peek().pos);
+  // term := unary { (*|/) unary }
+  auto term = [&] {
+    auto unary = [&](auto& self) -> ExprPtr {
+      const Token& t = peek();
+      if (t.is_punct("-") || t.is_punct("+") || t.is_punct("!")) {
+        Token op = take();
+        Depth inner(*this, op.pos);
+        return make_unary(op.text[0], self(self), op.pos);
+      }
+      SourcePos pos = peek().pos;
+      ExprPtr e;
+      Token tok = take();
+      if (tok.kind == Token::Kind::Number) {
+        e = make_constant(Value::scalar(tok.number), tok.pos);
+      } else if (tok.is_punct("<")) {
+        Depth inner(*this, tok.pos);
+        std::vector<ExprPtr> c{parse_expr()};
+        while (accept_punct(",")) c.push_back(parse_expr());
+        if (!peek().is_punct(">")) fail_here("expected ',' or '>' in a vector, found " + describe(peek()));
+        take();
+        if (c.size() < 2 || c.size() > 5) fail(tok.pos, "a vector has 2 to 5 components, not " + std::to_string(c.size()));
+        e = make_vector(std::move(c), tok.pos);
+      } else if (tok.is_punct("(")) {
+        e = parse_full_expr();
+        expect_punct(")", "to close '('");
+      } else if (tok.kind == Token::Kind::Ident) {
+        const std::string& w = tok.text;
+        Builtin f;
+        int arity;
+        if (w == "x" || w == "y" || w == "z") {
+          Value v;
+          v.size = 3;
+          v.v[w == "x" ? 0 : w == "y" ? 1 : 2] = 1.0;
+          e = make_constant(v, pos);
+        } else if (w == "pi") {
+          e = make_constant(Value::scalar(3.14159265358979323846), pos);
+        } else if (w == "clock") {
+          e = make_clock(pos);
+        } else if (w == "image_width" || w == "image_height") {
+          e = make_constant(Value::scalar(w == "image_width" ? options_.image_width : options_.image_height), pos);
+        } else if (w == "true" || w == "yes" || w == "on" || w == "false" || w == "no" || w == "off") {
+          e = make_constant(Value::scalar(w == "true" || w == "yes" || w == "on" ? 1.0 : 0.0), pos);
+        } else if (w == "rgb" || w == "rgbf" || w == "rgbt" || w == "rgbft" || w == "srgb" || w == "color" ||
+                   w == "colour") {
+          --frames_.back().i;  // parse_color reads the keyword itself (no include boundary inside a token)
+          e = parse_color();
+        } else if (find_builtin(w, f, arity)) {
+          expect_punct("(", ("after " + w).c_str());
+          std::vector<ExprPtr> args{parse_expr()};
+          while (accept_punct(",")) args.push_back(parse_expr());
+          expect_punct(")", ("to close " + w + "(").c_str());
+          int n = static_cast<int>(args.size());
+          if (arity >= 0 ? n != arity : n < 2)
+            fail(pos, w + " takes " + (arity >= 0 ? std::to_string(arity) : std::string("two or more")) +
+                          " argument(s), not " + std::to_string(n));
+          e = make_call(f, std::move(args), pos);
+        } else if (const Symbol* s = lookup(w)) {
+          if (s->kind != Symbol::Kind::Value) fail(pos, "'" + w + "' is not a number, vector or colour here");
+          e = s->expr;
+        } else if (const char* why = unsupported_reason(w)) {
+          fail(pos, why);
+        } else if (w == "RectLight" || w == "SphereLight" || w == "PointLight") {
+          fail(pos, "'" + w + "' is an object, not a value");
+        } else {
+          fail(pos, "undeclared identifier '" + w + "'");
+        }
+      } else {
+        fail(tok.pos, "expected an expression, found " + describe(tok));
+      }
+      while (peek().is_punct(".")) {
+        Token dot = take();
+        Token m = expect_ident("a component name after '.' (x, y, z, red, green, blue, filter, transmit)");
+        int k = member_index(m.text);
+        if (k < 0) fail(m.pos, "unknown component '." + m.text + "'");
+        e = make_member(e, k, dot.pos);
+      }
+      return e;
+    };
+    ExprPtr a = unary(unary);
+    while (peek().is_punct("*") || peek().is_punct("/")) {
+      Token op = take();
+      a = make_binary(op.text[0], a, unary(unary), op.pos);
+    }
+    return a;
+  };
+  ExprPtr a = term();
+  while (peek().is_punct("+") || peek().is_punct("-")) {
+    Token op = take();
+    a = make_binary(op.text[0], a, term(), op.pos);
+  }
+  return a;
+}
+
+// Relations, logic and ?: exist only inside parentheses (manual 3.3.1.5.3), so '>' closes vectors.
+ExprPtr Parser::parse_full_expr() {
+  Depth guard(*this, peek().pos);
+  auto relation = [&] {
+    ExprPtr a = parse_expr();
+    static const std::map<std::string, char> kOps = {{"<", '<'}, {">", '>'}, {"<=", 'L'},
+                                                      {">=", 'G'}, {"=", '='}, {"!=", 'N'}};
+    if (peek().kind == Token::Kind::Punct) {
+      auto it = kOps.find(peek().text);
+      if (it != kOps.end()) {
+        Token op = take();
+        a = make_binary(it->second, a, parse_expr(), op.pos);
+      }
+    }
+    return a;
+  };
+  ExprPtr a = relation();
+  while (peek().is_punct("&") || peek().is_punct("|")) {
+    Token op = take();
+    a = make_binary(op.text[0], a, relation(), op.pos);
+  }
+  if (peek().is_punct("?")) {
+    Token q = take();
+    ExprPtr yes = parse_full_expr();
+    expect_punct(":", "in '? :'");
+    ExprPtr no = parse_full_expr();
+    a = make_select(a, yes, no, q.pos);
+  }
+  return a;
+}
+
+// color := [color|colour] ( rgb|rgbf|rgbt|rgbft|srgb expr | expr ) { red|green|blue|filter|transmit f }
+// A bare float fills all five channels (manual 3.3.1.7.6: `color 0.4` also sets filter and transmit).
+ExprPtr Parser::parse_color() {
+  Depth guard(*this, peek().pos);
+  SourcePos pos = peek().pos;
+  bool keyword = accept_ident("color") || accept_ident("colour");
+  Color5 c{};
+  const Token& t = peek();
+  auto is_channel = [](const Token& k) {
+    return k.is_ident("red") || k.is_ident("green") || k.is_ident("blue") || k.is_ident("filter") ||
+           k.is_ident("transmit");
+  };
+  if (t.is_ident("rgb") || t.is_ident("rgbf") || t.is_ident("rgbt") || t.is_ident("rgbft") || t.is_ident("srgb")) {
+    std::string kind = take().text;
+    ExprPtr e = parse_expr();
+    Value v = eval_static(e, "a colour");
+    int n = kind == "rgbf" || kind == "rgbt" ? 4 : kind == "rgbft" ? 5 : 3;
+    if (v.is_float()) v = v.promoted(n);
+    for (int i = 0; i < 3; ++i) c[i] = kind == "srgb" ? srgb_to_linear(v[i]) : v[i];
+    if (kind == "rgbf") c[3] = v[3];
+    if (kind == "rgbt") c[4] = v[3];
+    if (kind == "rgbft") c[3] = v[3], c[4] = v[4];
+  } else if (!(keyword && is_channel(t))) {
+    Value v = eval_static(parse_expr(), "a colour").promoted(5);
+    for (int i = 0; i < 5; ++i) c[i] = v[i];
+  }
+  while (is_channel(peek())) {
+    std::string ch = take().text;
+    double v = parse_float("a colour channel");
+    c[ch == "red" ? 0 : ch == "green" ? 1 : ch == "blue" ? 2 : ch == "filter" ? 3 : 4] = v;
+  }
+  Value v;
+  v.size = 5;
+  for (int i = 0; i < 5; ++i) v.v[i] = c[i];
+  return make_constant(v, pos);
+}
+
+Value Parser::eval_static(const ExprPtr& e, const char* what) {
+  Value v0 = evaluate(*e, 0.0);
+  if (e->uses_clock)
+    for (double t : shutter_probe_times())
+      if (!(evaluate(*e, t) == v0))
+        fail(e->pos, std::string(what) + " changes with clock; only transforms, sphere centres and radii, and the "
+                                          "camera may move over the shutter");
+  return v0;
+}
+
+double Parser::parse_float(const char* what) {
+  SourcePos pos = peek().pos;
+  Value v = eval_static(parse_expr(), what);
+  if (!v.is_float()) fail(pos, std::string(what) + " must be a float, not a " + std::to_string(v.size) + "-vector");
+  return v[0];
+}
+
+DVec3 Parser::parse_vec3(const char* what) {
+  SourcePos pos = peek().pos;
+  Value v = eval_static(parse_expr(), what);
+  if (v.size > 3) fail(pos, std::string(what) + " must be a 3-vector, not a " + std::to_string(v.size) + "-vector");
+  v = v.promoted(3);
+  return {v[0], v[1], v[2]};
+}
+
+Color5 Parser::parse_color_value(const char* what) {
+  Value v = eval_static(parse_color(), what);
+  return {v[0], v[1], v[2], v[3], v[4]};
+}
+
+long Parser::parse_count(const char* what, long min, long max) {
+  SourcePos pos = peek().pos;
+  double v = parse_float(what);
+  if (v != std::floor(v) || v < static_cast<double>(min) || v > static_cast<double>(max))
+    fail(pos, std::string(what) + " must be a whole number in [" + std::to_string(min) + ", " + std::to_string(max) +
+                  "], not " + std::to_string(v));
+  return static_cast<long>(v);
+}
+
+bool Parser::parse_optional_bool() {
+  const Token& t = peek();
+  bool value_follows = t.kind == Token::Kind::Number || t.is_ident("on") || t.is_ident("off") || t.is_ident("true") ||
+                       t.is_ident("false") || t.is_ident("yes") || t.is_ident("no") || t.is_punct("(");
+  return value_follows ? parse_float("a boolean") != 0.0 : true;
+}
+
+// ---- directives -------------------------------------------------------------------------------
+
+bool Parser::parse_directive() {
+  if (peek().kind != Token::Kind::Directive) return false;
+  Token d = take();
+  if (d.text == "version") {
+    double v = parse_float("#version");
+    if (v < 3.7) warn(d.pos, "#version below 3.7: POV-Ray switches to legacy gamma; ris reads it as 3.7");
+    accept_punct(";");
+  } else if (d.text == "declare" || d.text == "local") {
+    Token name = expect_ident("an identifier to declare");
+    expect_punct("=", "after the identifier");
+    Symbol s = parse_declare_rhs();
+    if (s.kind == Symbol::Kind::Value && !accept_punct(";"))
+      warn(peek().pos, "missing ';' after the #declare of a float, vector or colour");
+    else if (s.kind != Symbol::Kind::Value)
+      accept_punct(";");
+    declare(name.text, std::move(s), d.text == "local", name.pos);
+  } else if (d.text == "include") {
+    if (peek().kind != Token::Kind::String) fail_here("expected a file name in quotes after #include");
+    include_file(take());
+  } else if (d.text == "default") {
+    expect_punct("{", "after #default");
+    for (;;) {
+      Token k = take();
+      if (k.is_punct("}")) break;
+      if (k.is_ident("finish")) {
+        default_finish_ = parse_finish_body();
+      } else if (k.is_ident("pigment")) {
+        default_pigment_ = parse_pigment_body();
+      } else if (k.is_ident("texture")) {
+        Texture t = parse_texture_body();
+        if (t.finish) default_finish_ = *t.finish;
+        if (t.pigment) default_pigment_ = t.pigment;
+      } else {
+        fail(k.pos, "#default takes finish, pigment or texture, not " + describe(k));
+      }
+    }
+  } else if (d.text == "undef") {
+    Token name = expect_ident("an identifier after #undef");
+    for (auto& f : frames_) f.locals.erase(name.text);
+    globals_.erase(name.text);
+  } else {
+    fail(d.pos, "directive #" + d.text + " is outside the ris subset (supported: #version #declare #local "
+                                         "#include #default #undef)");
+  }
+  return true;
+}
+
+Symbol Parser::parse_declare_rhs() {
+  Symbol s;
+  const Token& t = peek();
+  if (t.kind == Token::Kind::Ident) {
+    const std::string w = t.text;
+    if (w == "texture" || w == "pigment" || w == "finish" || w == "interior" || w == "camera") {
+      Token kw = take();
+      if (w == "texture") s.kind = Symbol::Kind::Texture, s.texture = parse_texture_body();
+      if (w == "pigment") s.kind = Symbol::Kind::Pigment, s.pigment = parse_pigment_body();
+      if (w == "finish") s.kind = Symbol::Kind::Finish, s.finish = parse_finish_body();
+      if (w == "interior") s.kind = Symbol::Kind::Interior, s.interior = parse_interior_body();
+      if (w == "camera") s.kind = Symbol::Kind::Camera, s.camera = std::make_shared<CameraSpec>(parse_camera_spec(kw));
+      return s;
+    }
+    if (at_object_start()) {
+      s.kind = Symbol::Kind::Object;
+      s.node = parse_object();
+      return s;
+    }
+    if (const Symbol* other = lookup(w); other && other->kind != Symbol::Kind::Value) {
+      take();
+      return *other;  // #declare B = A copies any kind
+    }
+  }
+  s.kind = Symbol::Kind::Value;
+  s.expr = parse_expr();
+  s.is_color = evaluate(*s.expr, 0.0).size == 5;
+  return s;
+}
+
+void Parser::include_file(const Token& name) {
+  namespace fs = std::filesystem;
+  if (name.text == "colors.inc") {
+    for (const auto& c : colors_inc_table()) {
+      Symbol s;
+      Value v;
+      v.size = 5;
+      for (int i = 0; i < 5; ++i) v.v[i] = c.rgbft[i];
+      s.expr = make_constant(v, name.pos);
+      s.is_color = true;
+      globals_[std::string(c.name)] = std::move(s);
+    }
+    return;
+  }
+  if (name.text == "ris.inc") {
+    // Known natively: RectLight, SphereLight, PointLight. scenes/ris.inc is for POV-Ray; its macro
+    // bodies are outside the subset and are never read.
+    ris_inc_ = true;
+    return;
+  }
+  if (static_cast<int>(frames_.size()) > kMaxIncludeDepth)
+    fail(name.pos, "#include nested deeper than " + std::to_string(kMaxIncludeDepth) + " files");
+  std::vector<fs::path> candidates;
+  fs::path here = name.pos.file ? fs::path(name.pos.file->path).parent_path() : fs::path();
+  candidates.push_back(here / name.text);
+  for (const auto& dir : options_.include_dirs) candidates.push_back(fs::path(dir) / name.text);
+  for (const auto& p : candidates) {
+    std::error_code ec;
+    if (!fs::is_regular_file(p, ec)) continue;
+    std::ifstream in(p, std::ios::binary);
+    std::ostringstream text;
+    text << in.rdbuf();
+    if (!in.good() && !in.eof()) fail(name.pos, "cannot read include file " + p.string());
+    auto file = std::make_shared<SourceFile>();
+    file->path = p.lexically_normal().string();
+    file->text = text.str();
+    std::string where = (name.pos.file ? name.pos.file->path : std::string("<scene>")) + ":" + std::to_string(name.pos.line);
+    file->included_from.push_back(where);
+    if (name.pos.file)
+      file->included_from.insert(file->included_from.end(), name.pos.file->included_from.begin(),
+                                 name.pos.file->included_from.end());
+    Frame f;
+    f.file = file;
+    f.tokens = tokenize(file);
+    frames_.push_back(std::move(f));
+    return;
+  }
+  fail(name.pos, "include file \"" + name.text + "\" not found (colors.inc and ris.inc are built in; other files "
+                                                 "are searched beside the including file and in --include dirs)");
+}
+
+// ---- camera -----------------------------------------------------------------------------------
+
+CameraSpec Parser::parse_camera_spec(const Token& kw) {
+  Depth guard(*this, kw.pos);
+  CameraSpec c;
+  c.pos = kw.pos;
+  expect_punct("{", "after camera");
+  if (peek().kind == Token::Kind::Ident) {
+    if (const Symbol* s = lookup(peek().text)) {
+      if (s->kind != Symbol::Kind::Camera) fail_here("'" + peek().text + "' is not a camera");
+      c = *s->camera;
+      c.pos = kw.pos;
+      take();
+    }
+  }
+  if (accept_ident("perspective")) c.orthographic = false;
+  else if (accept_ident("orthographic")) c.orthographic = true;
+  for (;;) {
+    const Token& t = peek();
+    if (t.is_punct("}")) break;
+    if (parse_transform(c.transforms)) continue;
+    Token k = expect_ident("a camera item");
+    const std::string& w = k.text;
+    if (w == "location" || w == "look_at" || w == "up" || w == "right" || w == "direction" || w == "sky" ||
+        w == "focal_point" || w == "angle" || w == "aperture") {
+      c.items.push_back({w, parse_expr(), k.pos});
+    } else if (w == "blur_samples") {
+      ExprPtr n = parse_expr();
+      if (accept_punct(",")) n = parse_expr();  // blur_samples min, max: we keep max
+      c.items.push_back({w, n, k.pos});
+    } else if (w == "confidence" || w == "variance") {
+      parse_float(w.c_str());  // POV's adaptive focal-blur stop; our sampler does not stop early
+    } else if (w == "fisheye" || w == "ultra_wide_angle" || w == "omnimax" || w == "panoramic" ||
+               w == "cylinder" || w == "spherical" || w == "mesh_camera") {
+      fail(k.pos, "camera type '" + w + "' is outside the ris subset (perspective, orthographic)");
+    } else if (w == "perspective" || w == "orthographic") {
+      fail(k.pos, "the camera type must come first in camera { }");
+    } else {
+      fail(k.pos, "unknown camera item " + describe(k));
+    }
+  }
+  take();
+  build_camera(c, 0.0);  // reports impossible cameras (look_at = location ...) where they are written
+  return c;
+}
+
+// ---- global_settings --------------------------------------------------------------------------
+
+void Parser::skip_block(const SourcePos& pos) {
+  expect_punct("{", "to open the block");
+  int level = 1;
+  while (level > 0) {
+    Token t = take();
+    if (t.kind == Token::Kind::End) fail(pos, "unterminated block: missing '}'");
+    if (t.is_punct("{")) ++level;
+    if (t.is_punct("}")) --level;
+  }
+}
+
+void Parser::parse_global_settings() {
+  expect_punct("{", "after global_settings");
+  for (;;) {
+    if (accept_punct("}")) return;
+    Token k = expect_ident("a global_settings item");
+    const std::string& w = k.text;
+    if (w == "assumed_gamma") {
+      double g = parse_float("assumed_gamma");
+      if (g != 1.0) warn(k.pos, "assumed_gamma " + std::to_string(g) + " ignored: ris works in linear colour");
+    } else if (w == "max_trace_level") {
+      out_.max_trace_level = static_cast<int>(parse_count("max_trace_level", 1, 256));
+    } else if (w == "adc_bailout") {
+      out_.adc_bailout = parse_float("adc_bailout");
+    } else if (w == "ambient_light") {
+      parse_color_value("ambient_light");
+      warn(k.pos, "ambient_light ignored (ambient is not physical)");
+    } else if (peek().is_punct("{")) {
+      skip_block(k.pos);
+      warn(k.pos, "global_settings " + w + " { } ignored (outside the ris subset)");
+    } else {
+      parse_color();
+      warn(k.pos, "global_settings " + w + " ignored (outside the ris subset)");
+    }
+  }
+}
+
+// ---- statements -------------------------------------------------------------------------------
+
+void Parser::parse_statement() {
+  if (parse_directive()) return;
+  const Token& t = peek();
+  if (t.is_ident("camera")) {
+    Token kw = take();
+    if (out_.camera) warn(kw.pos, "more than one camera in the scene: the last one is used (as POV-Ray)");
+    out_.camera = parse_camera_spec(kw);
+    count("camera");
+  } else if (t.is_ident("global_settings")) {
+    take();
+    parse_global_settings();
+  } else if (at_object_start()) {
+    out_.objects.push_back(parse_object());
+  } else if (t.kind == Token::Kind::Ident) {
+    if (const char* why = unsupported_reason(t.text)) fail_here(why);
+    if (const Symbol* s = lookup(t.text); s && s->kind == Symbol::Kind::Object)
+      fail_here("a declared object is placed with object { " + t.text + " }");
+    if (lookup(t.text)) fail_here("'" + t.text + "' cannot stand alone here");
+    fail_here("unknown keyword or undeclared identifier '" + t.text + "'");
+  } else {
+    fail_here("expected a statement (object, camera, light_source, #declare ...), found " + describe(t));
+  }
+}
+
+ParsedScene Parser::run(std::shared_ptr<const SourceFile> file) {
+  Frame f;
+  f.file = file;
+  f.tokens = tokenize(file);
+  frames_.push_back(std::move(f));
+  while (peek().kind != Token::Kind::End) parse_statement();
+  out_.default_finish = default_finish_;
+  out_.default_pigment = default_pigment_;
+  return std::move(out_);
+}
+
+ParsedScene parse_text(const std::string& text, const std::string& name, const ParseOptions& options) {
+  auto file = std::make_shared<SourceFile>();
+  file->path = name;
+  file->text = text;
+  return Parser(options).run(file);
+}
+
+ParsedScene parse_file(const std::string& path, const ParseOptions& options) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw SceneError(path, 0, 0, "cannot open scene file");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return parse_text(text.str(), path, options);
+}
+
+}  // namespace ris::sdl

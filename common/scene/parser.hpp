@@ -1,0 +1,26 @@
+// parser: recursive descent over POV-Ray 3.7 SDL, the subset of DESIGN.md ("Scenes"), into the
+// parse tree of sdl_tree.hpp. Grammar: references/povray-semantics.md § 8. Bad input throws
+// SceneError; nesting depth, include depth and every count are bounded.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "common/scene/sdl_tree.hpp"
+
+namespace ris::sdl {
+
+inline constexpr int kMaxNesting = 128;       // braces, parentheses and vector literals, together
+inline constexpr int kMaxIncludeDepth = 16;
+inline constexpr long kMaxItems = 1L << 24;  // polygon points, mesh2 vertices and faces
+
+struct ParseOptions {
+  int image_width = 320;   // what image_width and image_height evaluate to
+  int image_height = 240;
+  std::vector<std::string> include_dirs;  // searched after the including file's directory
+};
+
+ParsedScene parse_file(const std::string& path, const ParseOptions& options);
+ParsedScene parse_text(const std::string& text, const std::string& name, const ParseOptions& options);
+
+}  // namespace ris::sdl

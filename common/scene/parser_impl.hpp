@@ -1,0 +1,107 @@
+// parser_impl: the parser's state, shared by parser.cpp (statements, directives, expressions,
+// camera, global_settings) and parse_objects.cpp (objects, lights, textures). Internal header.
+#pragma once
+
+#include <map>
+#include <optional>
+
+#include "common/scene/lexer.hpp"
+#include "common/scene/parser.hpp"
+
+namespace ris::sdl {
+
+// What a #declare'd identifier holds.
+struct Symbol {
+  enum class Kind { Value, Object, Texture, Pigment, Finish, Interior, Camera };
+  Kind kind = Kind::Value;
+  ExprPtr expr;  // Value: float, vector or colour (a 5-vector)
+  bool is_color = false;
+  NodePtr node;
+  Texture texture;
+  Color5 pigment{};
+  Finish finish;
+  Interior interior;
+  std::shared_ptr<const CameraSpec> camera;
+};
+
+class Parser {
+ public:
+  explicit Parser(const ParseOptions& options) : options_(options) {}
+  ParsedScene run(std::shared_ptr<const SourceFile> file);
+
+  // ---- tokens (parser.cpp)
+  const Token& peek();
+  const Token& peek2();  // the token after peek() in the same file
+  Token take();
+  Token expect_punct(const char* p, const char* context);
+  Token expect_ident(const char* context);
+  bool accept_punct(const char* p);
+  bool accept_ident(const char* w);
+  void skip_comma() { accept_punct(","); }
+  [[noreturn]] void fail(const SourcePos& pos, const std::string& message) const;
+  [[noreturn]] void fail_here(const std::string& message) { fail(peek().pos, message); }
+  void warn(const SourcePos& pos, const std::string& message);
+  void count(const std::string& keyword);
+
+  // ---- nesting guard: every recursive production holds one
+  struct Depth {
+    Parser& p;
+    Depth(Parser& parser, const SourcePos& pos);
+    ~Depth() { --p.depth_; }
+  };
+
+  // ---- expressions (parser.cpp)
+  ExprPtr parse_expr();          // + - * / unary, primaries, vectors, colours
+  ExprPtr parse_full_expr();     // inside ( ): also relations, & | and ?:
+  ExprPtr parse_color();         // a colour (5-vector) with POV's colour keywords
+  Value eval_static(const ExprPtr& e, const char* what);  // constant over the shutter, or an error
+  double parse_float(const char* what);
+  DVec3 parse_vec3(const char* what);
+  Color5 parse_color_value(const char* what);
+  long parse_count(const char* what, long min, long max);
+  bool parse_optional_bool();  // after a flag keyword: an optional on/off/true/false/number
+
+  // ---- objects (parse_objects.cpp)
+  bool at_object_start();
+  NodePtr parse_object();
+  bool parse_modifier(Node& n);  // false if the next token is not an object modifier
+  void parse_modifiers(Node& n);  // up to the closing '}' (not consumed)
+  bool parse_transform(Transforms& ops);
+  Texture parse_texture_body();
+  Color5 parse_pigment_body();
+  Finish parse_finish_body();
+  Interior parse_interior_body();
+  NodePtr parse_light_source(const Token& kw);
+  NodePtr parse_ris_light(const Token& kw);
+
+  // ---- statements (parser.cpp)
+  bool parse_directive();  // at '#': handles it, false if the token is not a directive
+  CameraSpec parse_camera_spec(const Token& kw);
+  void parse_statement();
+  Symbol parse_declare_rhs();
+  void include_file(const Token& name);
+  void parse_global_settings();
+  void skip_block(const SourcePos& pos);
+
+  const Symbol* lookup(const std::string& name) const;
+  void declare(const std::string& name, Symbol s, bool local, const SourcePos& pos);
+
+  const ParseOptions& options_;
+  struct Frame {
+    std::vector<Token> tokens;
+    size_t i = 0;
+    std::shared_ptr<const SourceFile> file;
+    std::map<std::string, Symbol> locals;
+  };
+  std::vector<Frame> frames_;
+  std::map<std::string, Symbol> globals_;
+  int depth_ = 0;
+  bool ris_inc_ = false;
+  Finish default_finish_;
+  std::optional<Color5> default_pigment_;
+  ParsedScene out_;
+};
+
+bool is_object_keyword(const std::string& w);
+
+}  // namespace ris::sdl

@@ -1,0 +1,100 @@
+// scene: light helpers with POV-Ray's formulas, and the effect analysis of DESIGN.md.
+#include "common/scene/scene.hpp"
+
+namespace ris {
+
+// povray-semantics.md § 1.1 (point.cpp Attenuate_Light): 2 / (1 + (d/FD)^P).
+float PovLight::fade(float distance) const {
+  if (!(fade_power > 0.0f && fade_distance > 0.0f)) return 1.0f;
+  return 2.0f / (1.0f + std::pow(distance / fade_distance, fade_power));
+}
+
+// Attenuate_Light: cos^tightness inside the cone, times a cubic spline from falloff to radius.
+float PovLight::spot(const Vec3& dir_from_light) const {
+  if (kind != Kind::Spot) return 1.0f;
+  Vec3 axis = glm::normalize(point_at - position);
+  float c = glm::dot(dir_from_light, axis);
+  if (c <= 0.0f) return 0.0f;
+  float a = tightness > 0.0f ? std::pow(c, tightness) : 1.0f;
+  float cos_radius = std::cos(radius_deg * kPi / 180.0f);
+  float cos_falloff = std::cos(falloff_deg * kPi / 180.0f);
+  if (c < cos_radius) {
+    if (c <= cos_falloff || cos_radius <= cos_falloff) return 0.0f;
+    float t = (c - cos_falloff) / (cos_radius - cos_falloff);
+    a *= t * t * (3.0f - 2.0f * t);
+  }
+  return a;
+}
+
+// povray-semantics.md § 3 "Sample positions": for n > 1 lightlet u sits at axis (u/(n-1) - 0.5).
+Vec3 PovLight::lightlet(int i, int j, float jitter_i, float jitter_j) const {
+  Vec3 p = position;
+  if (!area) return p;
+  if (size1 > 1) p += axis1 * ((static_cast<float>(i) + (jitter ? jitter_i : 0.0f)) / (size1 - 1) - 0.5f);
+  if (size2 > 1) p += axis2 * ((static_cast<float>(j) + (jitter ? jitter_j : 0.0f)) / (size2 - 1) - 0.5f);
+  return p;
+}
+
+std::vector<std::string> Effects::names() const {
+  std::vector<std::string> out;
+  if (depth_of_field) out.push_back("depth_of_field");
+  if (motion_blur) out.push_back("motion_blur");
+  if (area_lights) out.push_back("area_lights");
+  if (point_lights) out.push_back("point_lights");
+  if (emissive_surfaces) out.push_back("emissive_surfaces");
+  if (glossy) out.push_back("glossy");
+  if (specular) out.push_back("specular");
+  return out;
+}
+
+namespace {
+template <class Shapes>
+void scan_emissive(const Scene& s, const Shapes& shapes, bool& emissive) {
+  for (const auto& shape : shapes)
+    if (shape.light < 0 && s.materials.at(shape.material).is_emitter()) emissive = true;
+}
+
+template <class Shapes>
+void scan_materials(const Scene& s, const Shapes& shapes, Effects& e) {
+  for (const auto& shape : shapes) {
+    const Material& m = s.materials.at(shape.material);
+    e.glossy = e.glossy || m.is_glossy();
+    e.specular = e.specular || m.is_specular();
+  }
+}
+}  // namespace
+
+Effects analyse_effects(const Scene& s) {
+  Effects e;
+  e.depth_of_field = s.camera.has_lens();
+  e.motion_blur = static_cast<bool>(s.camera_at);
+  auto any_motion = [&](const auto& shapes) {
+    for (const auto& shape : shapes)
+      if (shape.motion >= 0) e.motion_blur = true;
+  };
+  any_motion(s.spheres);
+  any_motion(s.triangles);
+  any_motion(s.boxes);
+  any_motion(s.discs);
+  any_motion(s.polygons);
+  any_motion(s.planes);
+  e.area_lights = !s.area_lights.empty();
+  e.point_lights = !s.point_lights.empty();
+  for (const auto& l : s.pov_lights) (l.area && l.size1 * l.size2 > 1 ? e.area_lights : e.point_lights) = true;
+  scan_emissive(s, s.spheres, e.emissive_surfaces);
+  scan_emissive(s, s.triangles, e.emissive_surfaces);
+  scan_emissive(s, s.boxes, e.emissive_surfaces);
+  scan_emissive(s, s.discs, e.emissive_surfaces);
+  scan_emissive(s, s.polygons, e.emissive_surfaces);
+  scan_emissive(s, s.planes, e.emissive_surfaces);
+  // Only materials some shape uses count: an unused #declare'd texture adds no effect.
+  scan_materials(s, s.spheres, e);
+  scan_materials(s, s.triangles, e);
+  scan_materials(s, s.boxes, e);
+  scan_materials(s, s.discs, e);
+  scan_materials(s, s.polygons, e);
+  scan_materials(s, s.planes, e);
+  return e;
+}
+
+}  // namespace ris

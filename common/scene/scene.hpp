@@ -1,0 +1,195 @@
+// scene: the scene model the renderer consumes. It knows nothing of SDL (common/scene/loader.hpp
+// builds it from a .pov file; tests build it in code). Units: lengths in scene units, radiance in
+// W m^-2 sr^-1 per RGB channel, radiant intensity in W sr^-1.
+#pragma once
+
+#include <array>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "common/camera.hpp"
+#include "common/math.hpp"
+
+namespace ris {
+
+// A surface's scattering and emission (DESIGN.md, "Meaning"; references/povray-semantics.md § 7).
+// The lobes add up, as in POV-Ray; keeping their sum <= 1 is the scene's business.
+struct Material {
+  Rgb albedo{0.0f};          // Lambertian reflectance rho = pigment x diffuse (POV default diffuse 0.6)
+  float phong_ks = 0.0f;     // modified Phong: f = phong_ks (n+2)/(2 pi) cos^n(alpha), alpha to the mirror dir
+  float phong_n = 40.0f;     // phong_size n (POV default 40)
+  Rgb mirror{0.0f};          // `reflection R`: a perfect mirror of reflectance R (the maximum R of {min, max})
+  bool mirror_fresnel = false;  // `reflection { ... fresnel }`: the mirror is weighted by dielectric Fresnel
+  bool dielectric = false;   // smooth dielectric: a transmitting pigment (filter/transmit > 0)
+  Rgb transmission{0.0f};    // its transmittance tint: filter x pigment + transmit
+  float ior = 1.0f;          // interior { ior } (POV default 1: no bending)
+  Rgb emission{0.0f};        // emitted radiance Le = pigment x emission (both sides unless one_sided)
+  bool one_sided = false;    // emits only on the side of the geometric normal (ris.inc RectLight)
+
+  bool is_emitter() const { return max_component(emission) > 0.0f; }
+  bool is_glossy() const { return phong_ks > 0.0f; }
+  bool is_specular() const { return max_component(mirror) > 0.0f || dielectric; }
+};
+
+// An affine object-to-world transform and its inverse (normals go through the inverse transpose).
+struct Xform {
+  Mat4 to_world{1.0f};
+  Mat4 to_object{1.0f};
+};
+
+// Fields every shape has.
+struct ShapeBase {
+  int material = 0;        // index into Scene::materials
+  int motion = -1;         // index into Scene::motions; -1: static, geometry in world space
+  int light = -1;          // index into Scene::area_lights when this shape is an emitter's geometry
+  bool no_shadow = false;  // POV no_shadow (looks_like geometry): casts no shadow
+  bool has_xform = false;  // when true the geometry below is in object space, placed by xform
+  Xform xform;
+};
+
+struct Sphere : ShapeBase {
+  Vec3 center{0.0f};
+  float radius = 1.0f;
+};
+// One triangle (triangle, smooth_triangle, mesh, mesh2; ris.inc RectLight as two). Always in world
+// space unless it moves. Normals are per-vertex shading normals (unit), present when has_normals.
+struct Triangle : ShapeBase {
+  std::array<Vec3, 3> p{};
+  std::array<Vec3, 3> n{};
+  bool has_normals = false;
+};
+struct Box : ShapeBase {  // axis-aligned in its own space
+  Vec3 lo{0.0f}, hi{1.0f};
+};
+struct Disc : ShapeBase {
+  Vec3 center{0.0f};
+  Vec3 normal{0.0f, 1.0f, 0.0f};  // unit
+  float radius = 1.0f;
+  float hole_radius = 0.0f;
+};
+// POV-Ray polygon: one or more closed loops in one plane, filled by the even-odd rule.
+struct Polygon : ShapeBase {
+  std::vector<std::vector<Vec3>> loops;  // each loop without the repeated closing point
+  Vec3 normal{0.0f, 1.0f, 0.0f};        // unit, Newell's normal of the first loop
+};
+// Infinite plane dot(normal, p) = offset (POV `plane { N, d }` with N normalised).
+struct Plane : ShapeBase {
+  Vec3 normal{0.0f, 1.0f, 0.0f};
+  float offset = 0.0f;
+};
+
+// A moving shape's object-to-world transform at shutter time t in [0, 1], re-evaluating the SDL
+// expressions with clock = t. It may throw SceneError if an expression fails at that t (the loader
+// has already evaluated it at the probe times without error).
+struct Motion {
+  std::function<Mat4(float)> to_world;
+};
+
+// POV-Ray light_source, POV-Ray's meaning (povray-semantics.md § 1, § 3): irradiance at normal
+// incidence E = pi x color x fade(d) x spot; a delta light (or POV's grid of delta lightlets).
+struct PovLight {
+  enum class Kind { Point, Spot, Parallel };
+  Kind kind = Kind::Point;
+  Vec3 position{0.0f};
+  Rgb color{1.0f};
+  Vec3 point_at{0.0f, 0.0f, 1.0f};  // spot and parallel: the light shines from position towards point_at
+  float radius_deg = 30.0f;         // spotlight: full intensity inside this half angle
+  float falloff_deg = 45.0f;        // spotlight: zero outside this half angle (cubic spline between)
+  float tightness = 0.0f;           // spotlight: extra factor cos(angle)^tightness
+  float fade_distance = 0.0f;       // fading applies when fade_power > 0 and fade_distance > 0
+  float fade_power = 0.0f;
+  bool shadowless = false;
+  // area_light <axis1>, <axis2>, size1, size2: size1 x size2 lightlets, each of colour color/(n1 n2).
+  bool area = false;
+  Vec3 axis1{0.0f}, axis2{0.0f};
+  int size1 = 1, size2 = 1;
+  bool jitter = false, circular = false, orient = false, area_illumination = false;
+  int adaptive = -1;                // -1: not given (POV samples the full grid)
+
+  // POV-Ray's fade factor 2 / (1 + (d/fade_distance)^fade_power), 1 when fading is off.
+  float fade(float distance) const;
+  // Spotlight factor for a unit direction from the light towards the lit point (1 for other kinds).
+  float spot(const Vec3& dir_from_light) const;
+  // Lightlet (i, j) of the area grid: axis * (i/(n-1) - 0.5), plus the jitter offsets (in cells,
+  // each in [-0.5, 0.5)) when `jitter`. The centre for a 1 x 1 grid.
+  Vec3 lightlet(int i, int j, float jitter_i = 0.0f, float jitter_j = 0.0f) const;
+};
+
+// ris.inc physically based lights (DESIGN.md). Each has geometry in the shape lists (flagged with
+// `light`), with a black (non-reflecting) emitting material.
+struct AreaLight {
+  enum class Kind { Rect, Sphere };
+  Kind kind = Kind::Rect;
+  // Rect: a one-sided Lambertian parallelogram centred at center with full edges edge1, edge2,
+  // emitting radiance le on the side of cross(edge1, edge2); geometry = Scene::triangles[first], [first+1].
+  Vec3 center{0.0f};
+  Vec3 edge1{1.0f, 0.0f, 0.0f}, edge2{0.0f, 0.0f, 1.0f};
+  // Sphere: a Lambertian sphere of radiance le; geometry = Scene::spheres[first].
+  float radius = 1.0f;
+  Rgb le{0.0f};
+  int first = -1;
+};
+
+// ris.inc PointLight: isotropic, radiant intensity I (W/sr), inverse-square falloff.
+struct PointLight {
+  Vec3 position{0.0f};
+  Rgb intensity{0.0f};
+};
+
+// Which kind of shape, and which one: how a list of emitters points into the shape lists.
+struct ShapeRef {
+  enum class Kind { Sphere, Triangle, Box, Disc, Polygon, Plane };
+  Kind kind = Kind::Sphere;
+  int index = 0;
+};
+
+// What a scene calls for (DESIGN.md, "Effects"): a chapter samples only these dimensions.
+struct Effects {
+  bool depth_of_field = false;     // camera aperture > 0
+  bool motion_blur = false;        // a shape or the camera moves over the shutter
+  bool area_lights = false;        // ris.inc RectLight/SphereLight, or a POV area_light grid
+  bool point_lights = false;       // POV light_source without area_light, or ris.inc PointLight
+  bool emissive_surfaces = false;  // SDL surfaces with emission > 0 (not ris.inc light geometry)
+  bool glossy = false;             // some material has a Phong lobe
+  bool specular = false;           // some material is a mirror or glass
+
+  // The names in DESIGN.md's order, e.g. {"area_lights", "glossy"}.
+  std::vector<std::string> names() const;
+  bool operator==(const Effects&) const = default;
+};
+
+struct Scene {
+  std::vector<Material> materials;  // materials[0] is POV-Ray's default (black pigment, diffuse 0.6)
+  std::vector<Sphere> spheres;
+  std::vector<Triangle> triangles;
+  std::vector<Box> boxes;
+  std::vector<Disc> discs;
+  std::vector<Polygon> polygons;
+  std::vector<Plane> planes;
+  std::vector<Motion> motions;
+
+  std::vector<PovLight> pov_lights;
+  std::vector<AreaLight> area_lights;
+  std::vector<PointLight> point_lights;
+  std::vector<ShapeRef> emitters;  // every shape with an emitting material (area-light geometry included)
+
+  CameraDesc camera;                          // at clock = 0
+  std::function<CameraDesc(float)> camera_at; // empty when the camera is static over the shutter
+
+  int image_width = 320, image_height = 240;  // what image_width/image_height evaluated to
+  int max_trace_level = 5;                    // global_settings (POV-Ray default 5)
+  float adc_bailout = 1.0f / 255.0f;
+  Effects effects;                            // filled by analyse_effects (load_scene does it)
+  std::vector<std::string> warnings;          // "FILE:LINE:COL: warning: ..." for what was ignored
+
+  // Counts of what the SDL said, by keyword (sphere, mesh2, union, light_source, RectLight ...).
+  std::vector<std::pair<std::string, int>> object_counts;
+
+  CameraDesc camera_at_time(float t) const { return camera_at ? camera_at(t) : camera; }
+};
+
+// Effect analysis: exactly DESIGN.md's rules, from the model alone (so hand-built scenes get it too).
+Effects analyse_effects(const Scene& scene);
+
+}  // namespace ris

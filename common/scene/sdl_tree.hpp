@@ -1,0 +1,142 @@
+// sdl_tree: what the parser builds before the scene model exists. Objects form a tree of immutable
+// nodes (a #declare'd object is shared by every `object { IDENT }` that uses it); transforms keep
+// their expressions, so a transform through `clock` can be evaluated at any shutter time.
+// Everything other than transforms, sphere centres and radii, and the camera is a constant: the
+// parser checks that it does not change over the shutter.
+#pragma once
+
+#include <glm/glm.hpp>
+
+#include <array>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "common/scene/expr.hpp"
+
+namespace ris::sdl {
+
+using Color5 = std::array<double, 5>;  // r, g, b, filter, transmit
+using DVec3 = glm::dvec3;
+using DMat4 = glm::dmat4;
+
+// translate/rotate/scale <v> or matrix <12 numbers>, in the order written (POV-Ray 3.4.7).
+struct TransformOp {
+  enum class Kind { Translate, Rotate, Scale, Matrix };
+  Kind kind = Kind::Translate;
+  std::vector<ExprPtr> args;  // one vector, or the 12 matrix entries
+  SourcePos pos;
+};
+using Transforms = std::vector<TransformOp>;
+
+// The matrix of one operation at clock t (column vectors). Rotate: degrees, x then y then z.
+// Matrix: POV's row-vector layout p' = p M3 + m[9..11]. Throws on a singular result (scale 0).
+DMat4 transform_matrix(const TransformOp& op, double t);
+// All operations composed: the first written is applied first.
+DMat4 compose(const Transforms& ops, double t);
+bool uses_clock(const Transforms& ops);
+
+// finish {} (POV-Ray 3.4.6.3) with POV's defaults.
+struct Finish {
+  double diffuse = 0.6;
+  double brilliance = 1.0;
+  double phong = 0.0;
+  double phong_size = 40.0;
+  double specular = 0.0;
+  Color5 reflection_min{}, reflection_max{};  // `reflection R` sets both
+  bool fresnel = false;
+  double reflection_falloff = 1.0;
+  Color5 emission{};
+  bool metallic = false;
+  bool conserve_energy = false;
+};
+
+struct Texture {
+  std::optional<Color5> pigment;
+  std::optional<Finish> finish;
+};
+
+struct Interior {
+  double ior = 1.0;
+};
+
+// light_source { location, colour, modifiers } with values resolved (POV-Ray 3.4.4.1).
+struct LightSpec {
+  enum class Kind { Point, Spot, Parallel };
+  Kind kind = Kind::Point;
+  DVec3 location{0.0};
+  Color5 color{};
+  DVec3 point_at{0.0, 0.0, 1.0};
+  double radius = 30.0, falloff = 45.0, tightness = 0.0;
+  double fade_distance = 0.0, fade_power = 0.0;
+  bool shadowless = false;
+  bool area = false;
+  DVec3 axis1{0.0}, axis2{0.0};
+  int size1 = 1, size2 = 1;
+  bool jitter = false, circular = false, orient = false, area_illumination = false;
+  int adaptive = -1;
+};
+
+struct MeshFace {
+  std::array<int, 3> v{};
+  std::array<int, 3> n{-1, -1, -1};  // -1: no shading normals
+  int texture = -1;                   // index into Node::mesh_textures, -1: the mesh's texture
+};
+
+struct Node;
+using NodePtr = std::shared_ptr<const Node>;
+
+struct Node {
+  enum class Kind {
+    Sphere, Box, Plane, Disc, Triangle, SmoothTriangle, Polygon, Mesh,  // shapes
+    Union, Reference, Light,                                             // structure
+    RectLight, SphereLight, PointLight                                   // ris.inc, native
+  };
+  Kind kind = Kind::Sphere;
+  std::string keyword;  // as written: "mesh2", "object", "RectLight" ...
+  SourcePos pos;
+
+  ExprPtr center, radius;      // sphere (symbolic, may move)
+  std::vector<DVec3> points;   // box corners; plane normal; disc centre, normal; triangle/polygon points;
+                               // RectLight centre, edge1, edge2; SphereLight centre; PointLight position
+  std::vector<DVec3> normals;  // smooth_triangle normals; mesh normals
+  double a = 0.0, b = 0.0;     // plane offset; disc radius, hole radius; SphereLight radius
+  Color5 color{};              // ris.inc light radiance / intensity
+  std::vector<MeshFace> faces;
+  std::vector<Texture> mesh_textures;
+  std::shared_ptr<const LightSpec> light;
+  NodePtr looks_like;
+
+  std::vector<NodePtr> children;  // union members; the referenced node of `object { IDENT }`
+  Transforms transforms;
+  std::optional<Texture> texture;
+  std::optional<Interior> interior;
+  bool no_shadow = false;
+};
+
+// camera { ... }: items kept in order with their expressions; built by build_camera at any time.
+struct CameraItem {
+  std::string keyword;  // location look_at up right direction sky angle aperture focal_point blur_samples
+  ExprPtr value;
+  SourcePos pos;
+};
+struct CameraSpec {
+  bool orthographic = false;
+  std::vector<CameraItem> items;
+  Transforms transforms;
+  SourcePos pos;
+};
+
+struct ParsedScene {
+  std::vector<NodePtr> objects;  // top-level objects and lights, in file order
+  std::optional<CameraSpec> camera;
+  int max_trace_level = 5;
+  double adc_bailout = 1.0 / 255.0;
+  Finish default_finish;                  // #default { finish { } }, else POV-Ray's defaults
+  std::optional<Color5> default_pigment;  // #default pigment; POV-Ray's default is black
+  std::vector<std::string> warnings;
+  std::vector<std::pair<std::string, int>> counts;  // keyword -> how many were written
+};
+
+}  // namespace ris::sdl

@@ -1,0 +1,104 @@
+// ris_scene: what the parser understood of a scene: counts per object kind, triangles, lights,
+// materials, the camera, the effects and the warnings. `--json` prints the same as one JSON object
+// with the keys objects, triangles, lights, camera, effects, warnings (and shapes, materials).
+// Exit 0 when the scene loads; 2 on a bad command line or a bad scene (the error on stderr).
+#include <cstdio>
+#include <iostream>
+#include <sstream>
+#include <string>
+
+#include "common/scene/loader.hpp"
+
+namespace {
+std::string json_string(const std::string& s) {
+  std::string out = "\"";
+  for (char c : s) {
+    if (c == '"' || c == '\\') out += '\\', out += c;
+    else if (static_cast<unsigned char>(c) < 0x20) {
+      char buf[8];
+      std::snprintf(buf, sizeof buf, "\\u%04x", c);
+      out += buf;
+    } else out += c;
+  }
+  return out + "\"";
+}
+
+std::string vec(const ris::Vec3& v) {
+  std::ostringstream o;
+  o.precision(9);
+  o << "[" << v.x << ", " << v.y << ", " << v.z << "]";
+  return o.str();
+}
+
+void usage(std::ostream& o) {
+  o << "usage: ris_scene [--json] [--include DIR]... [--size WxH] SCENE.pov\n";
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  bool json = false;
+  std::string path;
+  ris::LoadOptions options;
+  for (int i = 1; i < argc; ++i) {
+    std::string a = argv[i];
+    if (a == "--json") json = true;
+    else if (a == "--help") return usage(std::cout), 0;
+    else if (a == "--include" && i + 1 < argc) options.include_dirs.push_back(argv[++i]);
+    else if (a == "--size" && i + 1 < argc) {
+      if (std::sscanf(argv[++i], "%dx%d", &options.image_width, &options.image_height) != 2 ||
+          options.image_width <= 0 || options.image_height <= 0)
+        return std::cerr << "ris_scene: --size needs WxH\n", 2;
+    } else if (!a.empty() && a[0] == '-') return usage(std::cerr), 2;
+    else if (path.empty()) path = a;
+    else return usage(std::cerr), 2;
+  }
+  if (path.empty()) return usage(std::cerr), 2;
+
+  ris::Scene s;
+  try {
+    s = ris::load_scene(path, options);
+  } catch (const ris::SceneError& e) {
+    std::cerr << ris::format_scene_error(e);
+    return 2;
+  }
+  const ris::CameraDesc& c = s.camera;
+  bool ortho = c.projection == ris::CameraDesc::Projection::Orthographic;
+  std::ostringstream o;
+  if (json) {
+    o << "{\n  \"scene\": " << json_string(path) << ",\n  \"objects\": {";
+    for (size_t i = 0; i < s.object_counts.size(); ++i)
+      o << (i ? ", " : "") << json_string(s.object_counts[i].first) << ": " << s.object_counts[i].second;
+    o << "},\n  \"shapes\": {\"spheres\": " << s.spheres.size() << ", \"triangles\": " << s.triangles.size()
+      << ", \"boxes\": " << s.boxes.size() << ", \"discs\": " << s.discs.size() << ", \"polygons\": "
+      << s.polygons.size() << ", \"planes\": " << s.planes.size() << ", \"moving\": " << s.motions.size() << "},\n";
+    o << "  \"triangles\": " << s.triangles.size() << ",\n  \"materials\": " << s.materials.size() << ",\n";
+    o << "  \"lights\": {\"light_source\": " << s.pov_lights.size() << ", \"area_lights\": " << s.area_lights.size()
+      << ", \"point_lights\": " << s.point_lights.size() << ", \"emissive_shapes\": " << s.emitters.size() << "},\n";
+    o << "  \"camera\": {\"projection\": \"" << (ortho ? "orthographic" : "perspective") << "\", \"location\": "
+      << vec(c.location) << ", \"direction\": " << vec(c.direction) << ", \"right\": " << vec(c.right)
+      << ", \"up\": " << vec(c.up) << ", \"aperture\": " << c.aperture << ", \"focal_distance\": " << c.focal_distance
+      << ", \"moves\": " << (s.camera_at ? "true" : "false") << "},\n  \"effects\": [";
+    auto names = s.effects.names();
+    for (size_t i = 0; i < names.size(); ++i) o << (i ? ", " : "") << json_string(names[i]);
+    o << "],\n  \"warnings\": [";
+    for (size_t i = 0; i < s.warnings.size(); ++i) o << (i ? ",\n    " : "\n    ") << json_string(s.warnings[i]);
+    o << (s.warnings.empty() ? "" : "\n  ") << "]\n}\n";
+  } else {
+    o << path << "\nobjects:";
+    for (const auto& [k, n] : s.object_counts) o << " " << k << "=" << n;
+    o << "\nshapes: " << s.spheres.size() << " spheres, " << s.triangles.size() << " triangles, " << s.boxes.size()
+      << " boxes, " << s.discs.size() << " discs, " << s.polygons.size() << " polygons, " << s.planes.size()
+      << " planes (" << s.motions.size() << " moving)\n";
+    o << "materials: " << s.materials.size() << "\nlights: " << s.pov_lights.size() << " light_source, "
+      << s.area_lights.size() << " area (RectLight/SphereLight), " << s.point_lights.size() << " PointLight, "
+      << s.emitters.size() << " emissive shapes\n";
+    o << "camera: " << (ortho ? "orthographic" : "perspective") << " location " << vec(c.location) << " direction "
+      << vec(c.direction) << " right " << vec(c.right) << " up " << vec(c.up) << " aperture " << c.aperture
+      << " focal_distance " << c.focal_distance << (s.camera_at ? " (moves)" : "") << "\neffects:";
+    for (const auto& e : s.effects.names()) o << " " << e;
+    o << "\n";
+    for (const auto& w : s.warnings) o << w << "\n";
+  }
+  std::cout << o.str();
+  return 0;
+}
