@@ -177,39 +177,34 @@ ExprPtr make_constant(const Value& v, const SourcePos& pos) {
   return std::make_shared<const Expr>(std::move(e));
 }
 
-ExprPtr make_clock(const SourcePos& pos) {
+namespace {
+ExprPtr build(Expr::Kind kind, const SourcePos& pos, std::vector<ExprPtr> args, char op = 0) {
   Expr e;
-  e.kind = Expr::Kind::Clock;
+  e.kind = kind;
   e.pos = pos;
+  e.op = op;
+  e.args = std::move(args);
   return finish(std::move(e));
 }
+}  // namespace
+
+ExprPtr make_clock(const SourcePos& pos) { return build(Expr::Kind::Clock, pos, {}); }
 
 ExprPtr make_vector(std::vector<ExprPtr> components, const SourcePos& pos) {
-  Expr e;
-  e.kind = Expr::Kind::Vector;
-  e.pos = pos;
-  e.args = std::move(components);
-  return finish(std::move(e));
+  return build(Expr::Kind::Vector, pos, std::move(components));
 }
 
-ExprPtr make_unary(char op, ExprPtr a, const SourcePos& pos) {
-  Expr e;
-  e.kind = Expr::Kind::Unary;
-  e.op = op;
-  e.pos = pos;
-  e.args = {std::move(a)};
-  return finish(std::move(e));
-}
+ExprPtr make_unary(char op, ExprPtr a, const SourcePos& pos) { return build(Expr::Kind::Unary, pos, {std::move(a)}, op); }
 
 ExprPtr make_binary(char op, ExprPtr a, ExprPtr b, const SourcePos& pos) {
-  Expr e;
-  e.kind = Expr::Kind::Binary;
-  e.op = op;
-  e.pos = pos;
-  e.args = {std::move(a), std::move(b)};
-  return finish(std::move(e));
+  return build(Expr::Kind::Binary, pos, {std::move(a), std::move(b)}, op);
 }
 
+ExprPtr make_select(ExprPtr cond, ExprPtr a, ExprPtr b, const SourcePos& pos) {
+  return build(Expr::Kind::Select, pos, {std::move(cond), std::move(a), std::move(b)});
+}
+
+// Call and Member carry one more field than build() sets.
 ExprPtr make_call(Builtin f, std::vector<ExprPtr> args, const SourcePos& pos) {
   Expr e;
   e.kind = Expr::Kind::Call;
@@ -225,14 +220,6 @@ ExprPtr make_member(ExprPtr a, int component, const SourcePos& pos) {
   e.member = component;
   e.pos = pos;
   e.args = {std::move(a)};
-  return finish(std::move(e));
-}
-
-ExprPtr make_select(ExprPtr cond, ExprPtr a, ExprPtr b, const SourcePos& pos) {
-  Expr e;
-  e.kind = Expr::Kind::Select;
-  e.pos = pos;
-  e.args = {std::move(cond), std::move(a), std::move(b)};
   return finish(std::move(e));
 }
 
