@@ -21,8 +21,12 @@ float ratio_power(float q, float beta) {
 
 }  // namespace
 
+bool mis_params_valid(const MisParams& p) {
+  return p.beta > 0 && std::isfinite(p.beta) && p.alpha >= 0 && p.alpha <= 1;
+}
+
 float mis_weight(const MisParams& p, int i, std::span<const float> n_pdf) {
-  if (i < 0 || static_cast<size_t>(i) >= n_pdf.size()) return kNaN;
+  if (i < 0 || static_cast<size_t>(i) >= n_pdf.size() || !mis_params_valid(p)) return kNaN;
   // Pass 1: validity, the largest entry, and how many strategies are deltas (infinite).
   float q_max = 0.0f;
   int infinite = 0;

@@ -13,7 +13,8 @@
 //   huge or tiny but equal pdfs      -> computed on ratios to the largest entry, so squaring
 //                                       never overflows or underflows: (1e20, 1e20) -> 0.5,
 //                                       (1e-30, 1e-30) -> 0.5, (1e30, 1) -> 1.
-//   a NaN or negative entry          -> NaN: a caller bug that the renderer must count, not hide.
+//   a NaN or negative entry, i out of range, invalid MisParams
+//                                    -> NaN: a caller bug that the renderer must count, not hide.
 // Never put a Dirac "pdf" in by hand: mark delta samples and give them weight 1 (pbrt IsDeltaLight).
 #pragma once
 
@@ -35,6 +36,10 @@ struct MisParams {
   float beta = 2.0f;   // power heuristic exponent, > 0 (beta = 1 is the balance heuristic)
   float alpha = 0.1f;  // cutoff threshold in [0, 1] (alpha = 0: balance, alpha = 1: maximum)
 };
+
+// beta > 0 and finite, alpha in [0, 1]: check command-line values with this and report an error;
+// mis_weight returns NaN for invalid parameters.
+bool mis_params_valid(const MisParams& p);
 
 // Weight of strategy i; n_pdf[k] = n_k * pdf_k(x) for every strategy k (including i).
 float mis_weight(const MisParams& p, int i, std::span<const float> n_pdf);

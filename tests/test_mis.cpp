@@ -120,6 +120,17 @@ TEST_CASE("each heuristic matches its definition", "[unit]") {
   CHECK(std::isnan(mis_weight({}, 3, q)));  // strategy index out of range
 }
 
+TEST_CASE("invalid heuristic parameters are reported", "[unit]") {
+  CHECK(mis_params_valid({}));
+  CHECK(mis_params_valid({Heuristic::Cutoff, 2.0f, 1.0f}));
+  CHECK_FALSE(mis_params_valid({Heuristic::Power, 0.0f}));
+  CHECK_FALSE(mis_params_valid({Heuristic::Power, -1.0f}));
+  CHECK_FALSE(mis_params_valid({Heuristic::Power, std::nanf("")}));
+  CHECK_FALSE(mis_params_valid({Heuristic::Cutoff, 2.0f, 1.5f}));
+  CHECK_FALSE(mis_params_valid({Heuristic::Cutoff, 2.0f, -0.1f}));
+  CHECK(std::isnan(mis_weight_2({Heuristic::Power, 0.0f}, 1, 2)));
+}
+
 TEST_CASE("heuristic names round trip", "[unit]") {
   for (Heuristic h : {Heuristic::Balance, Heuristic::Power, Heuristic::Cutoff, Heuristic::Maximum})
     CHECK(parse_heuristic(heuristic_name(h)) == h);
