@@ -2,6 +2,7 @@
 // the precision rules are those of analytic-oracles.md D.6 and D.8.
 #include "common/sampling.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace ris {
@@ -33,6 +34,12 @@ float azimuth_fraction(Vec3 w) {
   return std::min(phi * kInv2Pi, kOneMinusEpsilon);
 }
 
+// Inverse maps return u in [0, 1)^2 like the sampler: rounding at the rim or the pole may not
+// push a coordinate to 1 or below 0.
+Vec2 clamp_unit(Vec2 u) {
+  return Vec2(std::clamp(u.x, 0.0f, kOneMinusEpsilon), std::clamp(u.y, 0.0f, kOneMinusEpsilon));
+}
+
 // sin(theta) from 1 - cos(theta): sqrt((1 - c)(1 + c)) = sqrt(t (2 - t)), no cancellation.
 float sin_from_one_minus_cos(float t) { return safe_sqrt(t * (2 - t)); }
 
@@ -60,7 +67,7 @@ Vec2 invert_concentric_disk(Vec2 p) {
     b = std::copysign(r, p.y);
     a = b * std::atan(p.x / p.y) / kPiOver4;
   }
-  return Vec2((a + 1) / 2, (b + 1) / 2);
+  return clamp_unit(Vec2((a + 1) / 2, (b + 1) / 2));
 }
 
 // --- hemisphere and sphere -----------------------------------------------------------------------
@@ -72,7 +79,7 @@ Vec3 sample_uniform_hemisphere(Vec2 u) {
 
 float pdf_sa_uniform_hemisphere() { return kInv2Pi; }
 
-Vec2 invert_uniform_hemisphere(Vec3 w) { return Vec2(w.z, azimuth_fraction(w)); }
+Vec2 invert_uniform_hemisphere(Vec3 w) { return clamp_unit(Vec2(w.z, azimuth_fraction(w))); }
 
 Vec3 sample_uniform_sphere(Vec2 u) {
   // z = 1 - 2 u0 and sin = 2 sqrt(u0 (1 - u0)) exactly.
@@ -81,7 +88,7 @@ Vec3 sample_uniform_sphere(Vec2 u) {
 
 float pdf_sa_uniform_sphere() { return kInv4Pi; }
 
-Vec2 invert_uniform_sphere(Vec3 w) { return Vec2((1 - w.z) / 2, azimuth_fraction(w)); }
+Vec2 invert_uniform_sphere(Vec3 w) { return clamp_unit(Vec2((1 - w.z) / 2, azimuth_fraction(w))); }
 
 // --- cosine hemisphere ---------------------------------------------------------------------------
 
@@ -108,7 +115,7 @@ Vec3 sample_uniform_cone(Vec2 u, float one_minus_cos_max) {
 float pdf_sa_uniform_cone(float one_minus_cos_max) { return kInv2Pi / one_minus_cos_max; }
 
 Vec2 invert_uniform_cone(Vec3 w, float one_minus_cos_max) {
-  return Vec2(std::min(one_minus_cos_theta(w) / one_minus_cos_max, kOneMinusEpsilon), azimuth_fraction(w));
+  return clamp_unit(Vec2(one_minus_cos_theta(w) / one_minus_cos_max, azimuth_fraction(w)));
 }
 
 float one_minus_cos_from_sin2(float sin2_theta) {
@@ -131,8 +138,7 @@ float pdf_area_uniform_triangle(float area) { return 1 / area; }
 
 Vec2 invert_uniform_triangle(Vec2 b) {
   const float s = 1 - b.x;
-  const float u1 = s > 0 ? std::min(b.y / s, kOneMinusEpsilon) : 0.0f;
-  return Vec2(s * s, u1);
+  return clamp_unit(Vec2(s * s, s > 0 ? b.y / s : 0.0f));
 }
 
 // --- modified Phong lobe -------------------------------------------------------------------------
@@ -159,7 +165,7 @@ float pdf_sa_phong_lobe_from_one_minus_cos(float one_minus_cos_alpha, float n) {
 Vec2 invert_phong_lobe(Vec3 w, float n) {
   const float t = one_minus_cos_theta(w);
   const float u0 = t >= 1 ? 1.0f : -std::expm1((n + 1) * std::log1p(-t));
-  return Vec2(std::min(u0, kOneMinusEpsilon), azimuth_fraction(w));
+  return clamp_unit(Vec2(u0, azimuth_fraction(w)));
 }
 
 // --- measure conversion --------------------------------------------------------------------------

@@ -1,7 +1,8 @@
 // sampling: warps from uniform [0,1)^2 to the distributions a renderer draws from, each as a
 // sample / pdf / invert triple (pbrt-v4, ch. A.5; Shirley and Chiu 1997; Malley's method).
 // Directions are in the local frame where the normal or lobe axis is +z; a pdf's name says its
-// measure: pdf_sa (per steradian), pdf_area (per unit area). invert_*(sample_*(u)) == u.
+// measure: pdf_sa (per steradian), pdf_area (per unit area). invert_*(sample_*(u)) == u, and every
+// invert_* returns a u in [0, 1)^2 (clamped) for any point of the warp's support.
 //
 // Robustness (analytic-oracles.md D.6, D.8): every warp accepts any u in [0,1)^2 (including 0 and
 // corners) and returns a finite unit direction. The cosine hemisphere and the Phong lobe can return

@@ -56,6 +56,9 @@ std::vector<Vec2> random_us(int count, uint64_t seed) {
   return us;
 }
 
+// Inverse maps of the support's extreme points stay in [0, 1)^2.
+bool in_unit_square(Vec2 u) { return u.x >= 0 && u.x < 1 && u.y >= 0 && u.y < 1; }
+
 // 1 - cos(theta) in double for a float direction, accurate near the pole.
 double one_minus_cos_d(const Vec3& w) {
   const DVec3 d(w);
@@ -234,6 +237,22 @@ TEST_CASE("every warp inverts to its u", "[unit]") {
   }
 }
 
+TEST_CASE("inverse maps of rim and pole points stay in the unit square", "[unit][stability]") {
+  const Vec3 extremes[] = {{0, 0, 1}, {0, 0, -1}, {1, 0, 0}, {0, -1, 0}, {0.6f, 0.8f, 0}, {-1, 1e-7f, 0}};
+  for (const Vec3& w : extremes) {
+    INFO("w = (" << w.x << ", " << w.y << ", " << w.z << ")");
+    CHECK(in_unit_square(invert_uniform_sphere(w)));
+    CHECK(in_unit_square(invert_uniform_hemisphere(w)));
+    CHECK(in_unit_square(invert_cosine_hemisphere(w)));
+    CHECK(in_unit_square(invert_phong_lobe(w, 10)));
+    CHECK(in_unit_square(invert_uniform_cone(w, 2.0f)));
+    CHECK(in_unit_square(invert_concentric_disk(Vec2(w.x, w.y) * 1.0000001f)));
+  }
+  CHECK(in_unit_square(invert_uniform_triangle(Vec2(1, 0))));
+  CHECK(in_unit_square(invert_uniform_triangle(Vec2(0, 1))));
+  CHECK(in_unit_square(invert_uniform_triangle(Vec2(0, 0))));
+}
+
 // --- pdfs integrate to one and vanish outside the support ----------------------------------------
 
 TEST_CASE("every pdf integrates to one", "[unit]") {
@@ -344,7 +363,9 @@ TEST_CASE("Phong exponents 1e4 to 1e6 stay finite and accurate", "[stability]") 
 TEST_CASE("tiny cones keep an accurate finite pdf and irradiance", "[stability]") {
   // D.8: a sphere at r/d in {1e-2 ... 1e-5}: the cone pdf equals 1/(2 pi (1 - cos theta_max)) computed
   // in double (as 2 sin^2(theta_max / 2)) to 1e-4 relative, and the cone estimate of the irradiance
-  // E = pi L (r/d)^2 passes a z-test (A.2), with L = 1 and the receiver facing the sphere.
+  // E = pi L (r/d)^2 passes a z-test (A.2), with L = 1 and the receiver facing the sphere. For tiny
+  // cones cos is 1 to within float rounding, the sample variance vanishes, and the test falls back
+  // to D.8's accuracy requirement of 1e-4 relative.
   for (double ratio : {1e-2, 1e-3, 1e-4, 1e-5}) {
     const float sin2 = static_cast<float>(ratio * ratio);
     const float k = one_minus_cos_from_sin2(sin2);
