@@ -72,6 +72,30 @@ double log_log_slope(const std::vector<double>& x, const std::vector<double>& y)
   return (n * sxy - sx * sy) / (n * sxx - sx * sx);
 }
 
+// The log-log slope of the RMS error over n, fitted in kGroups independent groups of kRuns runs per
+// n: its mean and the groups' standard error of that mean (the tolerance comes from repeated runs).
+struct Slope {
+  double mean, std_error;
+};
+
+Slope fitted_slope(const Estimator& estimate, double exact, const std::vector<int>& ns,
+                   uint64_t seed) {
+  const int kGroups = 8, kRuns = 128;
+  RunningStats slopes;
+  for (int g = 0; g < kGroups; ++g) {
+    Pcg32 rng(seed + g, 7);
+    std::vector<double> x, rmse;
+    for (int n : ns) {
+      double sum2 = 0;
+      for (int k = 0; k < kRuns; ++k) sum2 += sqr(estimate(rng, n) - exact);
+      x.push_back(n);
+      rmse.push_back(std::sqrt(sum2 / kRuns));
+    }
+    slopes.add(log_log_slope(x, rmse));
+  }
+  return {slopes.mean, std::sqrt(slopes.variance() / kGroups)};
+}
+
 // The exact variance of jittered stratification of e^x on [0,1] with n cells of width h = 1/n:
 // sum_j h^2 Var[e^(jh + hU)] = h^2 [(e^2h - 1)/(2h) - ((e^h - 1)/h)^2] sum_j e^(2jh).
 double stratified_exp_variance(int n) {
@@ -165,50 +189,38 @@ TEST_CASE("stratified variance of e to the x matches its closed form", "[analyti
 }
 
 TEST_CASE("stratified error falls like n to the -1.5 and random like n to the -0.5", "[analytic][ch00]") {
-  // RMS error over repeated runs at n = 64 ... 4096, log-log slope fitted; the fit is repeated in
-  // independent groups, and the tolerance is the groups' own standard error of the mean slope.
   Integrand<double> f = [](const double& x) { return std::exp(x); };
   const Strategy<double> uniform = uniform_interval(0, 1);
   const double exact = std::exp(1.0) - 1;
   const std::vector<int> ns = {64, 128, 256, 512, 1024, 2048, 4096};
-  const int kGroups = 8, kRuns = 128;
-  std::vector<double> slope_strat, slope_rand;
-  for (int g = 0; g < kGroups; ++g) {
-    Pcg32 rng(100 + g, 7);
-    std::vector<double> x, e_strat, e_rand;
-    for (int n : ns) {
-      double s2 = 0, r2 = 0;
-      for (int k = 0; k < kRuns; ++k) {
-        s2 += sqr(stratified_estimate_1d(f, 0, 1, rng, n) - exact);
-        r2 += sqr(importance_estimate(f, uniform, rng, n) - exact);
-      }
-      x.push_back(n);
-      e_strat.push_back(std::sqrt(s2 / kRuns));
-      e_rand.push_back(std::sqrt(r2 / kRuns));
-    }
-    slope_strat.push_back(log_log_slope(x, e_strat));
-    slope_rand.push_back(log_log_slope(x, e_rand));
-  }
-  auto mean_and_se = [](const std::vector<double>& s) {
-    double m = 0, v = 0;
-    for (double a : s) m += a;
-    m /= s.size();
-    for (double a : s) v += sqr(a - m);
-    return std::pair(m, std::sqrt(v / (s.size() - 1) / s.size()));
-  };
+  const Slope strat = fitted_slope(
+      [&](Pcg32& rng, int n) { return stratified_estimate_1d(f, 0, 1, rng, n); }, exact, ns, 100);
+  const Slope rand = fitted_slope(
+      [&](Pcg32& rng, int n) { return importance_estimate(f, uniform, rng, n); }, exact, ns, 200);
   // The slope the closed form predicts over the same n (-1.5 up to O(1/n) terms).
   std::vector<double> x(ns.begin(), ns.end()), rmse_exact;
   for (int n : ns) rmse_exact.push_back(std::sqrt(stratified_exp_variance(n)));
   const double predicted = log_log_slope(x, rmse_exact);
   CHECK(predicted == Approx(-1.5).margin(0.005));
+  INFO("stratified slope " << strat.mean << " +- " << strat.std_error << " (predicted " << predicted
+                           << "), random " << rand.mean << " +- " << rand.std_error);
+  CHECK(std::abs(strat.mean - predicted) < 5 * strat.std_error);
+  CHECK(std::abs(rand.mean + 0.5) < 5 * rand.std_error);
+  CHECK(strat.mean < rand.mean - 0.9);
+}
 
-  const auto [ms, ses] = mean_and_se(slope_strat);
-  const auto [mr, ser] = mean_and_se(slope_rand);
-  INFO("stratified slope " << ms << " +- " << ses << " (predicted " << predicted << "), random "
-                           << mr << " +- " << ser);
-  CHECK(std::abs(ms - predicted) < 5 * ses);
-  CHECK(std::abs(mr + 0.5) < 5 * ser);
-  CHECK(ms < mr - 0.9);
+TEST_CASE("stratified error in 2D falls like n to the -1 and across an edge like n to the -0.75", "[analytic][ch00]") {
+  // Jittered strata in 2D: Var ~ n^-(1 + 2/d) = n^-2 for a smooth integrand; for an indicator only
+  // the ~sqrt(n) cells on the edge vary, Var ~ n^-1.5 (Veach 1997, 2.5.3; Mitchell 1996).
+  const auto list = make_experiments();
+  const std::vector<int> ns = {64, 256, 1024, 4096, 16384};
+  const Experiment& smooth = experiment(list, "gaussian_2d");
+  const Experiment& edge = experiment(list, "disk");
+  const Slope s = fitted_slope(estimator(smooth, "stratified").estimate, smooth.exact, ns, 300);
+  const Slope e = fitted_slope(estimator(edge, "stratified").estimate, edge.exact, ns, 400);
+  INFO("smooth " << s.mean << " +- " << s.std_error << ", edge " << e.mean << " +- " << e.std_error);
+  CHECK(std::abs(s.mean + 1.0) < 5 * s.std_error);
+  CHECK(std::abs(e.mean + 0.75) < 5 * e.std_error);
 }
 
 TEST_CASE("chapter MIS weights agree with common mis and sum to one", "[unit][exercise][ch00]") {
