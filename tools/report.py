@@ -66,11 +66,43 @@ def generic_section(chapter, runs, out_dir):
                      fmt(s.get("mrays_per_second")), fmt(s.get("nonfinite_samples")),
                      esc(", ".join(s.get("effects", []))), fmt((s.get("error") or {}).get("rmse"))])
         for path in run.images:
-            images.append(image(path, out_dir, f"{chapter.binary} {run.name}"))
+            if os.path.exists(path):
+                images.append(image(path, out_dir, f"{chapter.binary} {run.name}"))
+            else:
+                images.append(f'<p class="error">run {esc(run.name)} wrote no {esc(os.path.basename(path))}</p>')
     parts = [table(["run", "scene", "spp", "seconds", "Mrays/s", "non-finite", "effects", "rmse"], rows,
                    text_columns=(0, 1, 6))]
+    curves = {run.name: (run.stats or {}).get("convergence") for run in runs}
+    curves = {name: c for name, c in curves.items() if c}
+    if curves:
+        path = os.path.join(out_dir, chapter.id, "rmse_vs_time.png")
+        plot_convergence(curves, path)
+        parts.append(image(path, out_dir, "RMSE against the reference vs seconds, log-log, dashed: 1/sqrt(t)"))
     parts += images
     return "\n".join(parts)
+
+
+def plot_convergence(curves, path):
+    """RMSE vs seconds of every run that measured a convergence curve (stats "convergence")."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(7, 4.5))
+    for name, points in curves.items():
+        pts = [(p["seconds"], p["rmse"]) for p in points if p.get("seconds") and p.get("rmse")]
+        if pts:
+            ax.loglog([p[0] for p in pts], [p[1] for p in pts], "o-", ms=3, label=name)
+            t0, e0 = pts[0]
+            ax.loglog([t0, pts[-1][0]], [e0, e0 * (pts[-1][0] / t0) ** -0.5], "k--", lw=0.8)
+    ax.set_xlabel("seconds")
+    ax.set_ylabel("RMSE")
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    os.makedirs(os.path.dirname(path), exist_ok=True)
+    fig.savefig(path, dpi=90)
+    plt.close(fig)
 
 
 def chapter_section(chapter, runs, out_dir):

@@ -104,6 +104,8 @@ def section(chapter, runs, out_dir):
         last = {est: series[-1] for est, series in estimators.items()}
         finite = [r for r in last.values() if r["efficiency"]]
         best = max(finite, key=lambda r: r["efficiency"]) if finite else None
+        errors = [r["std_error"] for r in last.values() if r["std_error"]]
+        target = min(errors) if errors else None
         for est, r in last.items():
             z = (r["estimate"] - r["exact"]) / r["std_error"] if r["std_error"] else None
             est_rows.append([esc(name), esc(est), esc(r.get("note", "")), fmt(r["exact"], 8),
@@ -118,8 +120,12 @@ def section(chapter, runs, out_dir):
             s = slope([x["samples"] for x in series], [x["std_error"] for x in series])
             # Error ~ N^s at a fixed cost per sample: half the error needs 2^(1/|s|) times the samples.
             factor = 2 ** (1 / -s) if s is not None and s < 0 else None
+            # ... and reaching the smallest error of the experiment takes (error/target)^(1/|s|).
+            to_target = (r["seconds"] * (r["std_error"] / target) ** (1 / -s)
+                         if factor and target and r["std_error"] else None)
             cost_rows.append([esc(name), esc(est), fmt(s, 3), fmt(r["std_error"], 3), fmt(r["seconds"], 3),
-                              fmt(factor, 3), fmt(r["seconds"] * factor if factor else None, 3)])
+                              fmt(factor, 3), fmt(r["seconds"] * factor if factor else None, 3),
+                              fmt(to_target, 3)])
             cost_classes.append("best" if r is best else "")
         if best:
             summary.append([esc(name), esc(best["estimator"]), esc(best.get("note", "")),
@@ -138,9 +144,11 @@ def section(chapter, runs, out_dir):
         "<h3>What accuracy costs in time</h3>",
         "<p>The slope is fitted to log std_error over log samples across the runs. Halving the error "
         "takes 2<sup>1/|slope|</sup> times the samples (4x at slope -0.5, 1.59x at -1.5), hence that "
-        "factor times the time.</p>",
+        "factor times the time. The last column extrapolates the same way to the smallest error any "
+        "estimator of the experiment reached: the price of the other estimators in seconds.</p>",
         table(["experiment", "estimator", "slope", "std_error", "seconds", "samples x to halve",
-               "seconds to halve"], cost_rows, cost_classes, text_columns=(0, 1)),
+               "seconds to halve", "seconds to the experiment's smallest error"], cost_rows, cost_classes,
+              text_columns=(0, 1)),
         "<h3>Most efficient estimator per experiment</h3>",
         table(["experiment", "estimator", "what", "efficiency"], summary, text_columns=(0, 1, 2)),
     ]

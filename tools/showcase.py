@@ -61,6 +61,12 @@ class Chapter:
 # against time, and fits the convergence slope of every estimator.
 CH00_SAMPLES = [1 << 10, 1 << 12, 1 << 14, 1 << 16, 1 << 18]
 
+# A rendering chapter needs no code of its own, only its entry; for example
+#   Chapter(id="ch03_area_lights", title="Chapter 03: area lights", what="...",
+#           runs=[Run(m, ["--light-sampling", m, "--spp", "16", "--size", "160x120"],
+#                     scene="scenes/<scene>.pov", images=["png"]) for m in ("area", "solid-angle")]),
+# gets a table of the runs' stats, their PNGs, and (when the stats have "convergence", i.e. the run
+# was given --ref) one RMSE-vs-time plot of all its runs.
 CHAPTERS = [
     Chapter(
         id="ch00_monte_carlo",
