@@ -1,6 +1,6 @@
 // ize_corner.pov -- the Russian-roulette experiment of Thiago Ize's CS 7650 homework
 // (analytic-oracles.md § C.3): a Cornell-like box whose far bottom-left corner is covered from
-// above by a sloping board and partly from the side by a panel, so light reaches it only after
+// above by a sloping board and from the side and the front by panels, so light reaches it only after
 // many bounces. Perfect reflectors make the chains long: a mirror sphere (reflection 1) and a
 // mirror panel, and bright walls (albedo 0.8). What it shows: fixed depth loses energy in the
 // occluded corner; roulette by throughput spends paths where they matter (ch11).
@@ -31,11 +31,14 @@ polygon { 5, <-1, 0, 1>, <1, 0, 1>, <1, 2, 1>, <-1, 2, 1>, <-1, 0, 1> texture { 
 polygon { 5, <-1, 0, -1>, <-1, 0, 1>, <-1, 2, 1>, <-1, 2, -1>, <-1, 0, -1> texture { Red } }   // left
 polygon { 5, <1, 0, -1>, <1, 0, 1>, <1, 2, 1>, <1, 2, -1>, <1, 0, -1> texture { Green } }      // right
 
-// The far bottom-left corner (x = -1, z = 1): a board sloping down from the back wall over it,
-// and a side panel closing most of its front; a thin gap at the panel's top lets light in.
+// The far bottom-left corner (x = -1, z = 1): a board sloping down from the back wall over it, a
+// side panel and a low front panel; light gets in only through the thin slots between the panels
+// and the board.
 polygon { 5, <-1, 0.7, 1>, <-0.3, 0.7, 1>, <-0.3, 0.45, 0.3>, <-1, 0.45, 0.3>, <-1, 0.7, 1>
   texture { White } }
 polygon { 5, <-0.3, 0, 1>, <-0.3, 0, 0.3>, <-0.3, 0.38, 0.3>, <-0.3, 0.6, 1>, <-0.3, 0, 1>
+  texture { White } }
+polygon { 5, <-1, 0, 0.3>, <-0.3, 0, 0.3>, <-0.3, 0.3, 0.3>, <-1, 0.3, 0.3>, <-1, 0, 0.3>
   texture { White } }
 // Perfect reflectors.
 sphere { <0.45, 0.4, -0.2>, 0.4 texture { Mirror } }
