@@ -246,3 +246,25 @@ TEST_CASE("a world point lands on the same pixel in POV-Ray and in common/camera
     CHECK(std::abs(sy / sw - film.y) < 0.5);
   }
 }
+
+// The scene encodes Howell's C-14 geometry: with direct light only, the orthographic image of the
+// floor averages albedo x Le x F = 0.5 x 10 x 0.200044 (analytic-oracles.md § A.4). The error here
+// is POV-Ray's lightlet and pixel-centre quadrature of the 1/r^2 peak at the common edge (-0.2 %).
+TEST_CASE("orthogonal_plates in POV-Ray averages albedo Le F", "[povray][ch07]") {
+  const int n = 64;
+  ExrImage image = render_clean(scenes_dir() + "/orthogonal_plates.pov", "orthogonal_plates_mean", n, n, "-A");
+  double sum = 0.0;
+  for (int y = 0; y < n; ++y)
+    for (int x = 0; x < n; ++x) sum += image.pixel(x, y).g;
+  double mean = sum / (n * n);
+  INFO("image mean " << mean);
+  CHECK(mean == Approx(0.5 * 10.0 * 0.200044).epsilon(0.01));
+}
+
+// Without radiosity POV-Ray shows the furnace's emission only: Le = 1 at every pixel (the K = 0
+// truncation of Le / (1 - r)), which pins the scene's pigment and emission.
+TEST_CASE("furnace in POV-Ray shows its emission at every pixel", "[povray][ch08]") {
+  ExrImage image = render_clean(scenes_dir() + "/furnace.pov", "furnace_emission", 16, 12, "-A");
+  for (int y = 0; y < image.height; ++y)
+    for (int x = 0; x < image.width; ++x) CHECK(image.pixel(x, y) == Rgb(1.0f));
+}
