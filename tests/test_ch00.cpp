@@ -3,7 +3,6 @@
 // at n^-0.5, and the MIS weights and combinations behave as Veach 1997, ch. 9 says.
 // Statistical tolerances are z-tests on the estimators' own standard errors, with fixed seeds.
 #include <catch2/catch.hpp>
-
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -107,7 +106,8 @@ double stratified_exp_variance(int n) {
 
 }  // namespace
 
-TEST_CASE("every ch00 estimator is unbiased within 4 standard errors", "[analytic][exercise][ch00]") {
+TEST_CASE("every ch00 estimator is unbiased within 4 standard errors",
+          "[analytic][exercise][ch00]") {
   for (const Experiment& ex : make_experiments()) {
     for (const EstimatorCase& c : ex.estimators) {
       const Result r = run_estimator(ex, c, 1 << 16, 64, 7);
@@ -155,7 +155,8 @@ TEST_CASE("importance sampling x squared with p equal 2x", "[analytic][exercise]
 
 TEST_CASE("a poor pdf has the larger variance", "[analytic][ch00]") {
   const auto list = make_experiments();
-  auto larger = [&](const std::string& ex_name, const std::string& worse, const std::string& better) {
+  auto larger = [&](const std::string& ex_name, const std::string& worse,
+                    const std::string& better) {
     const Experiment& ex = experiment(list, ex_name);
     const VarianceEstimate a = per_sample_variance(ex, estimator(ex, worse), 1 << 17, 5);
     const VarianceEstimate b = per_sample_variance(ex, estimator(ex, better), 1 << 17, 5);
@@ -173,7 +174,8 @@ TEST_CASE("a poor pdf has the larger variance", "[analytic][ch00]") {
   larger("two_peaks", "sample_h", "sample_g");
 }
 
-TEST_CASE("stratified variance of e to the x matches its closed form", "[analytic][exercise][ch00]") {
+TEST_CASE("stratified variance of e to the x matches its closed form",
+          "[analytic][exercise][ch00]") {
   Integrand<double> f = [](const double& x) { return std::exp(x); };
   Pcg32 rng(21, 22);
   for (int n : {4, 16, 64, 256}) {
@@ -188,7 +190,8 @@ TEST_CASE("stratified variance of e to the x matches its closed form", "[analyti
   }
 }
 
-TEST_CASE("stratified error falls like n to the -1.5 and random like n to the -0.5", "[analytic][ch00]") {
+TEST_CASE("stratified error falls like n to the -1.5 and random like n to the -0.5",
+          "[analytic][ch00]") {
   Integrand<double> f = [](const double& x) { return std::exp(x); };
   const Strategy<double> uniform = uniform_interval(0, 1);
   const double exact = std::exp(1.0) - 1;
@@ -209,7 +212,8 @@ TEST_CASE("stratified error falls like n to the -1.5 and random like n to the -0
   CHECK(strat.mean < rand.mean - 0.9);
 }
 
-TEST_CASE("stratified error in 2D falls like n to the -1 and across an edge like n to the -0.75", "[analytic][ch00]") {
+TEST_CASE("stratified error in 2D falls like n to the -1 and across an edge like n to the -0.75",
+          "[analytic][ch00]") {
   // Jittered strata in 2D: Var ~ n^-(1 + 2/d) = n^-2 for a smooth integrand; for an indicator only
   // the ~sqrt(n) cells on the edge vary, Var ~ n^-1.5 (Veach 1997, 2.5.3; Mitchell 1996).
   const auto list = make_experiments();
@@ -218,16 +222,20 @@ TEST_CASE("stratified error in 2D falls like n to the -1 and across an edge like
   const Experiment& edge = experiment(list, "disk");
   const Slope s = fitted_slope(estimator(smooth, "stratified").estimate, smooth.exact, ns, 300);
   const Slope e = fitted_slope(estimator(edge, "stratified").estimate, edge.exact, ns, 400);
-  INFO("smooth " << s.mean << " +- " << s.std_error << ", edge " << e.mean << " +- " << e.std_error);
+  INFO("smooth " << s.mean << " +- " << s.std_error << ", edge " << e.mean << " +- "
+                 << e.std_error);
   CHECK(std::abs(s.mean + 1.0) < 5 * s.std_error);
   CHECK(std::abs(e.mean + 0.75) < 5 * e.std_error);
 }
 
 TEST_CASE("chapter MIS weights agree with common mis and sum to one", "[unit][exercise][ch00]") {
   Pcg32 rng(9, 9);
-  std::vector<MisParams> rules = {{Heuristic::Balance}, {Heuristic::Power, 2.0f},
-                                  {Heuristic::Power, 3.0f}, {Heuristic::Cutoff, 2.0f, 0.1f},
-                                  {Heuristic::Cutoff, 2.0f, 0.3f}, {Heuristic::Maximum}};
+  std::vector<MisParams> rules = {{Heuristic::Balance},
+                                  {Heuristic::Power, 2.0f},
+                                  {Heuristic::Power, 3.0f},
+                                  {Heuristic::Cutoff, 2.0f, 0.1f},
+                                  {Heuristic::Cutoff, 2.0f, 0.3f},
+                                  {Heuristic::Maximum}};
   for (int trial = 0; trial < 2000; ++trial) {
     const int m = 2 + trial % 3;
     std::vector<double> q(m);
@@ -255,14 +263,16 @@ TEST_CASE("chapter MIS weights agree with common mis and sum to one", "[unit][ex
   }
 }
 
-TEST_CASE("MIS beats both strategies and balance is best in the one-sample model", "[analytic][exercise][ch00]") {
+TEST_CASE("MIS beats both strategies and balance is best in the one-sample model",
+          "[analytic][exercise][ch00]") {
   const auto list = make_experiments();
   const Experiment& multi = experiment(list, "two_peaks");
   const Experiment& one = experiment(list, "two_peaks_one_sample");
   const int kUnits = 1 << 17;
   const VarianceEstimate g = per_sample_variance(multi, estimator(multi, "sample_g"), kUnits, 3);
   const VarianceEstimate h = per_sample_variance(multi, estimator(multi, "sample_h"), kUnits, 3);
-  const VarianceEstimate bal = per_sample_variance(multi, estimator(multi, "mis_balance"), kUnits, 3);
+  const VarianceEstimate bal =
+      per_sample_variance(multi, estimator(multi, "mis_balance"), kUnits, 3);
   INFO("per sample: g " << g.variance << ", h " << h.variance << ", balance " << bal.variance);
   CHECK(std::abs(bal.mean - multi.exact) < 4 * std::sqrt(bal.variance / 2 / kUnits));
   CHECK(g.variance - bal.variance > 4 * std::hypot(g.std_error, bal.std_error));
@@ -310,9 +320,10 @@ TEST_CASE("ch00_monte_carlo writes the stats JSON and rejects bad options", "[un
   REQUIRE(in);
   std::stringstream text;
   text << in.rdbuf();
-  for (const char* key : {"\"experiments\"", "\"name\": \"quadratic\"", "\"estimator\": \"uniform\"",
-                          "\"exact\"", "\"estimate\"", "\"std_error\"", "\"variance\"",
-                          "\"samples\": 4096", "\"seconds\"", "\"efficiency\""})
+  for (const char* key :
+       {"\"experiments\"", "\"name\": \"quadratic\"", "\"estimator\": \"uniform\"", "\"exact\"",
+        "\"estimate\"", "\"std_error\"", "\"variance\"", "\"samples\": 4096", "\"seconds\"",
+        "\"efficiency\""})
     CHECK(text.str().find(key) != std::string::npos);
   const std::string bad = bin + " --experiment nonsense 2> /dev/null";
   const int status = std::system(bad.c_str());

@@ -1,13 +1,13 @@
 // estimators: the basic Monte Carlo estimators of chapter 00, written out for reading.
 //
-// An integral I = integral over D of f(x) dmu(x) is estimated from n samples X_j drawn with a density
-// p (with respect to the same measure mu) by the primary estimator f(X)/p(X), averaged:
+// An integral I = integral over D of f(x) dmu(x) is estimated from n samples X_j drawn with a
+// density p (with respect to the same measure mu) by the primary estimator f(X)/p(X), averaged:
 //     F_n = (1/n) sum_j f(X_j) / p(X_j),   E[F_n] = I wherever p > 0 on the support of f,
-//     Var[F_n] = sigma^2 / n,              sigma^2 = integral f^2/p dmu - I^2      (Veach 1997, 2.4).
+//     Var[F_n] = sigma^2 / n,              sigma^2 = integral f^2/p dmu - I^2  (Veach 1997, 2.4).
 // A pdf close to proportional to f makes f/p nearly constant and sigma^2 small; a pdf that is small
 // where f is large makes f^2/p large: the variance blows up (Veach 1997, 2.5.2).
-// Stratification (Veach 1997, 2.5.3) puts one sample in each of n equal cells; for a smooth 1D f its
-// variance falls like n^-3 instead of n^-1, so its error falls like n^-1.5 instead of n^-0.5.
+// Stratification (Veach 1997, 2.5.3) puts one sample in each of n equal cells; for a smooth 1D f
+// its variance falls like n^-3 instead of n^-1, so its error falls like n^-1.5 instead of n^-0.5.
 #pragma once
 
 #include <cmath>
@@ -34,8 +34,8 @@ struct Strategy {
 using Estimator = std::function<double(Pcg32& rng, int n)>;
 
 // BEGIN EXERCISE importance_sampling
-// F_n = (1/n) sum_j f(X_j) / p(X_j) with X_j ~ p (Veach 1997, eq. 2.8). Uniform sampling is the case
-// p = 1 / |D|. A sample where p(X) = 0 (a warp's boundary, an event of probability zero) adds
+// F_n = (1/n) sum_j f(X_j) / p(X_j) with X_j ~ p (Veach 1997, eq. 2.8). Uniform sampling is the
+// case p = 1 / |D|. A sample where p(X) = 0 (a warp's boundary, an event of probability zero) adds
 // nothing, as in pbrt: f/p would be 0/0 there.
 template <typename X>
 double importance_estimate(const Integrand<X>& f, const Strategy<X>& p, Pcg32& rng, int n) {
@@ -50,8 +50,9 @@ double importance_estimate(const Integrand<X>& f, const Strategy<X>& p, Pcg32& r
 // END EXERCISE
 
 // BEGIN EXERCISE stratified_sampling
-// Jittered stratification of [a, b] into n cells of width h = (b - a)/n, one uniform sample per cell:
-// F_n = h sum_j f(a + (j + U_j) h). Each cell contributes its own unbiased estimate of its part.
+// Jittered stratification of [a, b] into n cells of width h = (b - a)/n, one uniform sample per
+// cell: F_n = h sum_j f(a + (j + U_j) h). Each cell contributes its own unbiased estimate of its
+// part.
 inline double stratified_estimate_1d(const Integrand<double>& f, double a, double b, Pcg32& rng,
                                      int n) {
   const double h = (b - a) / n;

@@ -64,61 +64,78 @@ inline std::vector<Experiment> make_experiments() {
 
   {  // 1. integral_0^1 x^2 dx = 1/3: a good pdf and a poor one.
     Integrand<double> f = [](const double& x) { return x * x; };
-    list.push_back({"quadratic", "integral of x^2 over [0,1] = 1/3; a good and a poor pdf", 1.0 / 3,
-                    {importance_case("uniform", "p(x) = 1", f, uniform_interval(0, 1), 4.0 / 45),
-                     importance_case("importance_good", "p(x) = 2x", f, linear_ramp_pdf(), 1.0 / 72),
-                     importance_case("importance_poor", "p(x) = 1.5 - x", f, falling_ramp_pdf(),
-                                     5.0625 * std::log(3.0) - 5.25 - 1.0 / 9)}});
+    list.push_back(
+        {"quadratic",
+         "integral of x^2 over [0,1] = 1/3; a good and a poor pdf",
+         1.0 / 3,
+         {importance_case("uniform", "p(x) = 1", f, uniform_interval(0, 1), 4.0 / 45),
+          importance_case("importance_good", "p(x) = 2x", f, linear_ramp_pdf(), 1.0 / 72),
+          importance_case("importance_poor", "p(x) = 1.5 - x", f, falling_ramp_pdf(),
+                          5.0625 * std::log(3.0) - 5.25 - 1.0 / 9)}});
   }
   {  // 2. integral_0^1 e^x dx = e - 1: random vs stratified on a smooth 1D integrand.
     Integrand<double> f = [](const double& x) { return std::exp(x); };
-    Experiment ex{"exponential", "integral of e^x over [0,1] = e - 1; random vs stratified", e - 1,
-                  {importance_case("uniform", "random, p(x) = 1", f, uniform_interval(0, 1),
-                                   (e * e - 1) / 2 - (e - 1) * (e - 1)),
-                   importance_case("importance", "p(x) = 2(1 + x)/3", f, rising_line_pdf(),
-                                   std::nullopt)}};
-    ex.estimators.push_back({"stratified", "one jittered sample in each of n cells",
-                             [f](Pcg32& rng, int n) { return stratified_estimate_1d(f, 0, 1, rng, n); },
-                             0, std::nullopt});
+    Experiment ex{
+        "exponential",
+        "integral of e^x over [0,1] = e - 1; random vs stratified",
+        e - 1,
+        {importance_case("uniform", "random, p(x) = 1", f, uniform_interval(0, 1),
+                         (e * e - 1) / 2 - (e - 1) * (e - 1)),
+         importance_case("importance", "p(x) = 2(1 + x)/3", f, rising_line_pdf(), std::nullopt)}};
+    ex.estimators.push_back(
+        {"stratified", "one jittered sample in each of n cells",
+         [f](Pcg32& rng, int n) { return stratified_estimate_1d(f, 0, 1, rng, n); }, 0,
+         std::nullopt});
     list.push_back(ex);
   }
   {  // 3. The unit disc in [-1,1]^2: area pi, a discontinuous 2D integrand.
     Integrand<glm::dvec2> f = [](const glm::dvec2& p) { return glm::dot(p, p) < 1 ? 1.0 : 0.0; };
-    Experiment ex{"disk", "area of the unit disc by points in [-1,1]^2 = pi; an edge in 2D", kPi64,
-                  {importance_case("uniform", "random in the square", f,
-                                   uniform_rectangle({-1, -1}, {1, 1}), 4 * kPi64 - kPi64 * kPi64)}};
-    ex.estimators.push_back(
-        {"stratified", "jittered grid",
-         [f](Pcg32& rng, int n) { return stratified_estimate_2d(f, {-1, -1}, {1, 1}, rng, n); }, 0,
-         std::nullopt});
+    Experiment ex{
+        "disk",
+        "area of the unit disc by points in [-1,1]^2 = pi; an edge in 2D",
+        kPi64,
+        {importance_case("uniform", "random in the square", f, uniform_rectangle({-1, -1}, {1, 1}),
+                         4 * kPi64 - kPi64 * kPi64)}};
+    ex.estimators.push_back({"stratified", "jittered grid",
+                             [f](Pcg32& rng, int n) {
+                               return stratified_estimate_2d(f, {-1, -1}, {1, 1}, rng, n);
+                             },
+                             0, std::nullopt});
     list.push_back(ex);
   }
   {  // 4. A smooth 2D integrand: integral over [0,1]^2 of exp(-(x^2 + y^2)).
     Integrand<glm::dvec2> f = [](const glm::dvec2& p) { return std::exp(-glm::dot(p, p)); };
     const double one_d = std::sqrt(kPi64) / 2 * std::erf(1.0);
     const double one_d_sq = std::sqrt(kPi64 / 8) * std::erf(std::sqrt(2.0));
-    Experiment ex{"gaussian_2d", "integral of exp(-x^2-y^2) over [0,1]^2; smooth in 2D",
-                  one_d * one_d,
-                  {importance_case("uniform", "random in the square", f,
-                                   uniform_rectangle({0, 0}, {1, 1}),
-                                   one_d_sq * one_d_sq - one_d * one_d * one_d * one_d)}};
-    ex.estimators.push_back(
-        {"stratified", "jittered grid",
-         [f](Pcg32& rng, int n) { return stratified_estimate_2d(f, {0, 0}, {1, 1}, rng, n); }, 0,
-         std::nullopt});
+    Experiment ex{
+        "gaussian_2d",
+        "integral of exp(-x^2-y^2) over [0,1]^2; smooth in 2D",
+        one_d * one_d,
+        {importance_case("uniform", "random in the square", f, uniform_rectangle({0, 0}, {1, 1}),
+                         one_d_sq * one_d_sq - one_d * one_d * one_d * one_d)}};
+    ex.estimators.push_back({"stratified", "jittered grid",
+                             [f](Pcg32& rng, int n) {
+                               return stratified_estimate_2d(f, {0, 0}, {1, 1}, rng, n);
+                             },
+                             0, std::nullopt});
     list.push_back(ex);
   }
   {  // 5. A glossy lobe on the hemisphere: integral of cos^20 over solid angle = 2 pi / 21.
     const double n = 20;
     Integrand<Vec3> f = [n](const Vec3& w) { return w.z > 0 ? std::pow(double(w.z), n) : 0.0; };
     const double exact = 2 * kPi64 / (n + 1);
-    // Sampling the lobe cos^m: sigma^2 = 4 pi^2 / ((m + 1)(2n - m + 1)) - I^2, finite for m < 2n + 1.
-    auto sigma2 = [&](double m) { return 4 * kPi64 * kPi64 / ((m + 1) * (2 * n - m + 1)) - exact * exact; };
+    // Sampling the lobe cos^m: sigma^2 = 4 pi^2 / ((m + 1)(2n - m + 1)) - I^2 (m < 2n + 1).
+    auto sigma2 = [&](double m) {
+      return 4 * kPi64 * kPi64 / ((m + 1) * (2 * n - m + 1)) - exact * exact;
+    };
     list.push_back(
-        {"glossy_lobe", "integral of cos^20 over the hemisphere = 2 pi/21; directions", exact,
+        {"glossy_lobe",
+         "integral of cos^20 over the hemisphere = 2 pi/21; directions",
+         exact,
          {importance_case("uniform_sphere", "p = 1/(4 pi): half the samples miss", f,
                           uniform_sphere_pdf_sa(), 8 * kPi64 * kPi64 / (2 * n + 1) - exact * exact),
-          importance_case("uniform_hemisphere", "p = 1/(2 pi)", f, cosine_power_pdf_sa(0), sigma2(0)),
+          importance_case("uniform_hemisphere", "p = 1/(2 pi)", f, cosine_power_pdf_sa(0),
+                          sigma2(0)),
           importance_case("cosine", "p = cos/pi", f, cosine_power_pdf_sa(1), sigma2(1)),
           importance_case("lobe_m16", "p ~ cos^16: slightly wider than f", f,
                           cosine_power_pdf_sa(16), sigma2(16)),
@@ -129,7 +146,9 @@ inline std::vector<Experiment> make_experiments() {
     Integrand<double> f = [](const double& x) { return 1 / ((1 + x) * (1 + x) * (1 + x)); };
     auto sigma2 = [](double a) { return 1 / (a * (4 - a)) - 0.25; };  // finite for 0 < a < 4
     list.push_back(
-        {"infinite_domain", "integral of (1+x)^-3 over [0,inf) = 1/2; tails", 0.5,
+        {"infinite_domain",
+         "integral of (1+x)^-3 over [0,inf) = 1/2; tails",
+         0.5,
          {importance_case("pareto_a1", "p = 1/(1+x)^2, i.e. x = u/(1-u)", f, pareto_pdf(1),
                           sigma2(1)),
           importance_case("pareto_a1.5", "p ~ (1+x)^-2.5 (good)", f, pareto_pdf(1.5), sigma2(1.5)),
@@ -143,29 +162,33 @@ inline std::vector<Experiment> make_experiments() {
   const double exact_peaks = mixture_product_integral(g, h);
   const std::vector<Strategy<double>> both = {mixture_pdf(g), mixture_pdf(h)};
   {  // 7. The product of two peaks, multi-sample MIS: one sample of each strategy per unit.
-    Experiment ex{"two_peaks", "product g h of two peaked densities; multi-sample MIS", exact_peaks,
+    Experiment ex{"two_peaks",
+                  "product g h of two peaked densities; multi-sample MIS",
+                  exact_peaks,
                   {importance_case("sample_g", "p = g only", f_peaks, both[0], std::nullopt),
                    importance_case("sample_h", "p = h only", f_peaks, both[1], std::nullopt)}};
     for (const NamedRule& r : heuristics_side_by_side()) {
-      ex.estimators.push_back(
-          {"mis_" + r.name, "one sample of g and one of h, " + r.name,
-           [f_peaks, both, rule = r.rule](Pcg32& rng, int n) {
-             const int counts[2] = {n / 2, n - n / 2};
-             return mis_multi_sample_estimate<double>(f_peaks, both, counts, rule, rng);
-           },
-           2, std::nullopt});
+      ex.estimators.push_back({"mis_" + r.name, "one sample of g and one of h, " + r.name,
+                               [f_peaks, both, rule = r.rule](Pcg32& rng, int n) {
+                                 const int counts[2] = {n / 2, n - n / 2};
+                                 return mis_multi_sample_estimate<double>(f_peaks, both, counts,
+                                                                          rule, rng);
+                               },
+                               2, std::nullopt});
     }
     list.push_back(ex);
   }
   {  // 8. The same integral, one-sample MIS: each sample picks g or h with probability 1/2.
-    Experiment ex{"two_peaks_one_sample", "the same product; one-sample MIS, c = (1/2, 1/2)",
-                  exact_peaks, {}};
+    Experiment ex{"two_peaks_one_sample",
+                  "the same product; one-sample MIS, c = (1/2, 1/2)",
+                  exact_peaks,
+                  {}};
     for (const NamedRule& r : heuristics_side_by_side()) {
       ex.estimators.push_back({"mis1_" + r.name, "g or h with probability 1/2, " + r.name,
                                [f_peaks, both, rule = r.rule](Pcg32& rng, int n) {
                                  const double c[2] = {0.5, 0.5};
-                                 return mis_one_sample_estimate<double>(f_peaks, both, c, rule,
-                                                                        rng, n);
+                                 return mis_one_sample_estimate<double>(f_peaks, both, c, rule, rng,
+                                                                        n);
                                },
                                1, std::nullopt});
     }

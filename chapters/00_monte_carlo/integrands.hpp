@@ -12,7 +12,7 @@ namespace ris::ch00 {
 
 inline constexpr double kPi64 = 3.14159265358979323846;
 
-// --- [0, 1) and [a, b) ----------------------------------------------------------------------------
+// --- [0, 1) and [a, b)
 inline Strategy<double> uniform_interval(double a, double b) {
   return {[a, b](Pcg32& rng) { return a + (b - a) * rng.next_double(); },
           [a, b](const double& x) { return (x >= a && x < b) ? 1 / (b - a) : 0.0; }};
@@ -42,7 +42,7 @@ inline Strategy<double> pareto_pdf(double a) {
           [a](const double& x) { return x >= 0 ? a / std::pow(1 + x, a + 1) : 0.0; }};
 }
 
-// --- the unit square and [-1, 1]^2 ----------------------------------------------------------------
+// --- the unit square and [-1, 1]^2
 inline Strategy<glm::dvec2> uniform_rectangle(glm::dvec2 lo, glm::dvec2 hi) {
   const double area = (hi.x - lo.x) * (hi.y - lo.y);
   return {[lo, hi](Pcg32& rng) {
@@ -54,7 +54,7 @@ inline Strategy<glm::dvec2> uniform_rectangle(glm::dvec2 lo, glm::dvec2 hi) {
           }};
 }
 
-// --- directions: the hemisphere around +z, pdfs per steradian (pdf_sa), from common/sampling --------
+// --- directions: the hemisphere around +z, pdfs per steradian (pdf_sa), from common/sampling
 // The cosine-power lobe p(w) = (m + 1)/(2 pi) cos^m(theta): m = 0 is uniform on the hemisphere,
 // m = 1 is cosine-weighted (and drawn by Malley's method, as the renderer does).
 inline Strategy<Vec3> cosine_power_pdf_sa(float m) {
@@ -81,7 +81,7 @@ inline Strategy<Vec3> uniform_sphere_pdf_sa() {
           [](const Vec3&) { return double(pdf_sa_uniform_sphere()); }};
 }
 
-// --- the real line: mixtures of Gaussians ---------------------------------------------------------
+// --- the real line: mixtures of Gaussians
 struct Gaussian {
   double weight, mean, sigma;
 };

@@ -47,8 +47,9 @@ bool write_stats(const std::string& path, const std::vector<Result>& results, ui
     for (size_t i = 0; i < results.size(); ++i) {
       const Result& r = results[i];
       out << "    { \"name\": " << json_string(r.experiment)
-          << ", \"estimator\": " << json_string(r.estimator) << ", \"note\": " << json_string(r.note)
-          << ", \"exact\": " << json_number(r.exact) << ", \"estimate\": " << json_number(r.estimate)
+          << ", \"estimator\": " << json_string(r.estimator)
+          << ", \"note\": " << json_string(r.note) << ", \"exact\": " << json_number(r.exact)
+          << ", \"estimate\": " << json_number(r.estimate)
           << ", \"std_error\": " << json_number(r.std_error)
           << ", \"variance\": " << json_number(r.variance)
           << ", \"variance_per_sample\": " << json_number(r.variance_per_sample)
@@ -95,9 +96,10 @@ int main(int argc, char** argv) {
   std::string which = "all", stats;
   int samples = 1 << 18, batches = 64, timing_runs = 3;
   uint64_t seed = 1;
-  Cli cli("ch00_monte_carlo",
-          "Monte Carlo integration: uniform, importance, stratified and MIS estimators on integrals "
-          "with exact values; variance, time and efficiency side by side.");
+  Cli cli(
+      "ch00_monte_carlo",
+      "Monte Carlo integration: uniform, importance, stratified and MIS estimators on integrals "
+      "with exact values; variance, time and efficiency side by side.");
   cli.add_choice("experiment", names, &which, "which experiment to run (default all)");
   cli.add_int("samples", &samples, "samples per estimator (default 262144)", 1, 1 << 30);
   cli.add_int("batches", &batches,
@@ -105,7 +107,8 @@ int main(int argc, char** argv) {
               "(default 64)",
               2, 1 << 20);
   cli.add_int("timing-runs", &timing_runs,
-              "time every estimator this often and keep the fastest (default 3); same result", 1, 100);
+              "time every estimator this often and keep the fastest (default 3); same result", 1,
+              100);
   cli.add_uint64("seed", &seed, "random seed (default 1); the table is a pure function of it");
   cli.add_string("stats", &stats, "write the measurements as JSON to this file");
   cli.parse(argc, argv);

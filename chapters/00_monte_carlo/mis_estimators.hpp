@@ -2,7 +2,8 @@
 //
 // Veach and Guibas 1995; Veach 1997, ch. 9. With strategies p_1..p_m and n_i samples from each,
 //   multi-sample:  F = sum_i (1/n_i) sum_j w_i(X_ij) f(X_ij) / p_i(X_ij)                 (eq. 9.3)
-//   one-sample:    pick strategy i with probability c_i, draw X ~ p_i, F = w_i(X) f(X) / (c_i p_i(X))
+//   one-sample:    pick strategy i with probability c_i, draw X ~ p_i,
+//                  F = w_i(X) f(X) / (c_i p_i(X))
 // Both are unbiased whenever sum_i w_i(x) = 1 where f(x) != 0, and w_i(x) = 0 where p_i(x) = 0.
 // The heuristics (slides "Other weighting heuristics"; analytic-oracles.md A.11) are functions of
 // q_k = n_k p_k(x) (multi-sample) or q_k = c_k p_k(x) (one-sample):
@@ -77,7 +78,8 @@ double mis_multi_sample_estimate(const Integrand<X>& f, std::span<const Strategy
 // mixture sum_k c_k p_k, the optimal weighting in the one-sample model (Veach 1997, Theorem 9.5).
 template <typename X>
 double mis_one_sample_estimate(const Integrand<X>& f, std::span<const Strategy<X>> strategies,
-                               std::span<const double> c, const MisParams& rule, Pcg32& rng, int n) {
+                               std::span<const double> c, const MisParams& rule, Pcg32& rng,
+                               int n) {
   std::vector<double> q(strategies.size());
   double sum = 0;
   for (int j = 0; j < n; ++j) {

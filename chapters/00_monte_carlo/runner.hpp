@@ -1,9 +1,10 @@
 // runner: runs one estimator of an experiment and measures it: estimate, standard error, variance,
-// time, and efficiency = 1 / (variance x seconds) (Veach 1997, 2.3: the efficiency of an estimator).
+// time, and efficiency = 1 / (variance x seconds) (Veach 1997, 2.3: the efficiency of an
+// estimator).
 //
 // The standard error is always taken from independent units of the estimator, so it is honest for
-// every estimator: a unit is one sample for plain (importance) sampling, one sample per strategy for
-// multi-sample MIS, and a whole batch of samples/batches samples for stratified patterns, whose
+// every estimator: a unit is one sample for plain (importance) sampling, one sample per strategy
+// for multi-sample MIS, and a whole batch of samples/batches samples for stratified patterns, whose
 // samples are never independent (their spread among themselves says nothing about the error).
 #pragma once
 
@@ -43,9 +44,9 @@ struct Result {
   double variance_per_sample = 0;  // samples x variance: sigma^2 for independent samples
   int64_t samples = 0, units = 0;
   double seconds = 0;
-  double efficiency = 0;           // 1 / (variance x seconds); inf when the variance is 0
-  int64_t nonfinite = 0;           // units whose value was NaN or Inf (they stay in the mean)
-  std::optional<double> sigma2;    // the closed form of variance_per_sample, where one exists
+  double efficiency = 0;         // 1 / (variance x seconds); inf when the variance is 0
+  int64_t nonfinite = 0;         // units whose value was NaN or Inf (they stay in the mean)
+  std::optional<double> sigma2;  // the closed form of variance_per_sample, where one exists
 };
 
 // FNV-1a, so that an estimator's random stream depends on its name, not on its place in the table.
@@ -80,7 +81,8 @@ inline Result run_estimator(const Experiment& ex, const EstimatorCase& c, int64_
       if (!std::isfinite(v)) ++nonfinite;
       stats.add(v);
     }
-    seconds = std::min(seconds, std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+    seconds = std::min(
+        seconds, std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
   }
 
   Result r;
