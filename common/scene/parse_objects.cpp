@@ -337,15 +337,16 @@ NodePtr Parser::parse_ris_light(const Token& kw) {
   n->pos = kw.pos;
   expect_punct("(", ("after " + kw.text).c_str());
   n->points.push_back(parse_vec3("the light position"));
-  expect_punct(",", "between the arguments");
   if (kw.text == "RectLight") {
     n->kind = Node::Kind::RectLight;
+    expect_punct(",", "between the arguments");
     n->points.push_back(parse_vec3("Edge1"));
     expect_punct(",", "between the arguments");
     n->points.push_back(parse_vec3("Edge2"));
     if (glm::length(glm::cross(n->points[1], n->points[2])) == 0.0) fail(kw.pos, "RectLight edges are parallel or zero");
   } else if (kw.text == "SphereLight") {
     n->kind = Node::Kind::SphereLight;
+    expect_punct(",", "between the arguments");
     SourcePos pos = peek().pos;
     n->a = parse_float("Radius");
     if (!(n->a > 0.0)) fail(pos, "SphereLight radius must be positive");
