@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <functional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -93,6 +94,15 @@ Slope fitted_slope(const Estimator& estimate, double exact, const std::vector<in
     slopes.add(log_log_slope(x, rmse));
   }
   return {slopes.mean, std::sqrt(slopes.variance() / kGroups)};
+}
+
+// Composite Simpson's rule on [a, b] with n (even) intervals: the independent, deterministic
+// reference for variances that have no closed form.
+double simpson(const std::function<double(double)>& g, double a, double b, int n) {
+  const double h = (b - a) / n;
+  double sum = g(a) + g(b);
+  for (int k = 1; k < n; ++k) sum += g(a + k * h) * (k % 2 ? 4 : 2);
+  return sum * h / 3;
 }
 
 // The exact variance of jittered stratification of e^x on [0,1] with n cells of width h = 1/n:
@@ -294,6 +304,59 @@ TEST_CASE("MIS beats both strategies and balance is best in the one-sample model
     const VarianceEstimate o = per_sample_variance(one, c, kUnits, 4);
     INFO(c.name << " " << o.variance << " vs balance " << bal1.variance);
     CHECK(bal1.variance - o.variance < 4 * std::hypot(bal1.std_error, o.std_error));
+  }
+}
+
+TEST_CASE("MIS variances match numerical quadrature", "[analytic][exercise][ch00]") {
+  // Per sample, with q_k = n_k p_k (multi-sample, one sample of each per unit: n_k = 1) or c_k p_k:
+  //   multi-sample  2 sum_i [ integral w_i^2 f^2 / p_i - (integral w_i f)^2 ]   (two samples a
+  //   unit) one-sample    integral sum_i w_i^2 f^2 / (c_i p_i) - I^2
+  // evaluated by Simpson's rule on [-12, 12], where the peaks' tails are far below double
+  // precision.
+  const auto list = make_experiments();
+  const Experiment& multi = experiment(list, "two_peaks");
+  const Experiment& one = experiment(list, "two_peaks_one_sample");
+  const Mixture g = peak_g(), h = peak_h();
+  auto density = [&](int i, double x) { return mixture_density(i == 0 ? g : h, x); };
+  const double a = -12, b = 12, exact = multi.exact;
+  const int kIntervals = 100000;
+  for (const NamedRule& r : heuristics_side_by_side()) {
+    auto weight = [&](int i, double x, double c) {
+      const double q[2] = {c * density(0, x), c * density(1, x)};
+      return ch00::mis_weight(r.rule, i, q);
+    };
+    double predicted_multi = 0;
+    for (int i = 0; i < 2; ++i) {
+      const double second = simpson(
+          [&](double x) {
+            const double wf = weight(i, x, 1) * density(0, x) * density(1, x);
+            return wf * wf / density(i, x);
+          },
+          a, b, kIntervals);
+      const double first =
+          simpson([&](double x) { return weight(i, x, 1) * density(0, x) * density(1, x); }, a, b,
+                  kIntervals);
+      predicted_multi += 2 * (second - first * first);
+    }
+    const double predicted_one = simpson(
+                                     [&](double x) {
+                                       const double f = density(0, x) * density(1, x);
+                                       double sum = 0;
+                                       for (int i = 0; i < 2; ++i)
+                                         sum += sqr(weight(i, x, 0.5) * f) / (0.5 * density(i, x));
+                                       return sum;
+                                     },
+                                     a, b, kIntervals) -
+                                 exact * exact;
+    const VarianceEstimate vm =
+        per_sample_variance(multi, estimator(multi, "mis_" + r.name), 1 << 17, 8);
+    const VarianceEstimate vo =
+        per_sample_variance(one, estimator(one, "mis1_" + r.name), 1 << 17, 8);
+    INFO(r.name << ": multi-sample " << vm.variance << " +- " << vm.std_error << " vs quadrature "
+                << predicted_multi << "; one-sample " << vo.variance << " +- " << vo.std_error
+                << " vs " << predicted_one);
+    CHECK(std::abs(vm.variance - predicted_multi) < 5 * vm.std_error);
+    CHECK(std::abs(vo.variance - predicted_one) < 5 * vo.std_error);
   }
 }
 
