@@ -1,0 +1,369 @@
+// Parser and loader units: every object kind, transform order, union texture inheritance,
+// object { IDENT mods }, polygon closing rules, mesh/mesh2, the camera basis against POV-Ray's rules
+// (povray-semantics.md § 5), light_source kinds and modifiers, ris.inc lights, materials, includes.
+#include <catch2/catch.hpp>
+
+#include <filesystem>
+#include <fstream>
+
+#include "common/scene/loader.hpp"
+
+using namespace ris;
+
+namespace {
+Scene load(const std::string& text) { return load_scene_from_string(text, "t.pov"); }
+
+bool near(const Vec3& a, const Vec3& b, float tol = 1e-6f) { return glm::length(a - b) <= tol * (1.0f + glm::length(b)); }
+}  // namespace
+
+TEST_CASE("every object kind lands in the model", "[unit]") {
+  Scene s = load(R"(
+    sphere { <1, 2, 3>, 0.5 }
+    box { <1, 1, 1>, <0, -1, 0> }
+    plane { <0, 2, 0>, 3 }
+    disc { <0, 1, 0>, y, 2, 0.5 }
+    triangle { <0, 0, 0>, <1, 0, 0>, <0, 1, 0> }
+    smooth_triangle { <0, 0, 0>, z, <1, 0, 0>, z, <0, 1, 0>, <0, 0, 2> }
+    polygon { 4, <0, 0>, <1, 0>, <0, 1>, <0, 0> }
+  )");
+  REQUIRE(s.spheres.size() == 1);
+  CHECK(s.spheres[0].center == Vec3(1, 2, 3));
+  CHECK(s.spheres[0].radius == 0.5f);
+  CHECK_FALSE(s.spheres[0].has_xform);
+  REQUIRE(s.boxes.size() == 1);
+  CHECK(s.boxes[0].lo == Vec3(0, -1, 0));  // corners sorted
+  CHECK(s.boxes[0].hi == Vec3(1, 1, 1));
+  REQUIRE(s.planes.size() == 1);
+  CHECK(s.planes[0].normal == Vec3(0, 1, 0));  // normalised; offset along the unit normal
+  CHECK(s.planes[0].offset == 3.0f);
+  REQUIRE(s.discs.size() == 1);
+  CHECK(s.discs[0].radius == 2.0f);
+  CHECK(s.discs[0].hole_radius == 0.5f);
+  REQUIRE(s.triangles.size() == 2);
+  CHECK_FALSE(s.triangles[0].has_normals);
+  CHECK(s.triangles[1].has_normals);
+  CHECK(s.triangles[1].n[2] == Vec3(0, 0, 1));  // shading normals are unit
+  REQUIRE(s.polygons.size() == 1);
+  CHECK(s.polygons[0].loops.size() == 1);
+  CHECK(s.polygons[0].loops[0].size() == 3);
+  CHECK(s.polygons[0].normal == Vec3(0, 0, 1));
+  CHECK(s.warnings.size() == 1);  // only "no camera"
+}
+
+TEST_CASE("transforms apply in written order with POV-Ray rotations", "[unit]") {
+  CHECK(near(load("sphere { 0, 1 translate x rotate z*90 }").spheres[0].center, Vec3(0, 1, 0)));
+  CHECK(near(load("sphere { 0, 1 rotate z*90 translate x }").spheres[0].center, Vec3(1, 0, 0)));
+  // rotate y*90 maps x to -z; x*90 maps y to z; z*90 maps x to y (povray-semantics.md § 5).
+  CHECK(near(load("sphere { x, 1 rotate y*90 }").spheres[0].center, Vec3(0, 0, -1)));
+  CHECK(near(load("sphere { y, 1 rotate x*90 }").spheres[0].center, Vec3(0, 0, 1)));
+  CHECK(near(load("sphere { x, 1 rotate z*90 }").spheres[0].center, Vec3(0, 1, 0)));
+  // rotate <90, 90, 0> is x first: y -> z -> x. (y first would give y -> y -> z.)
+  CHECK(near(load("sphere { y, 1 rotate <90, 90, 0> }").spheres[0].center, Vec3(1, 0, 0)));
+  Scene s = load("sphere { <1, 1, 1>, 1 scale 2 }");
+  CHECK(s.spheres[0].center == Vec3(2, 2, 2));
+  CHECK(s.spheres[0].radius == 2.0f);
+  s = load("sphere { 0, 1 scale <1, 2, 1> translate x }");
+  REQUIRE(s.spheres[0].has_xform);  // non-uniform: the general transform is kept
+  CHECK(Vec3(s.spheres[0].xform.to_world * glm::vec4(0, 1, 0, 1)) == Vec3(1, 2, 0));
+  CHECK(near(Vec3(s.spheres[0].xform.to_object * glm::vec4(1, 2, 0, 1)), Vec3(0, 1, 0)));
+  // matrix: POV's row-vector layout, x' = m00 x + m10 y + m20 z + m30.
+  s = load("triangle { <1, 0, 0>, <0, 1, 0>, <0, 0, 1> matrix <1, 1, 0, 0, 1, 0, 0, 0, 1, 1, 2, 3> }");
+  CHECK(s.triangles[0].p[0] == Vec3(2, 3, 3));
+  CHECK(s.triangles[0].p[1] == Vec3(1, 3, 3));
+  // A box stays axis aligned under translate and scale, keeps a transform under rotation.
+  s = load("box { 0, 1 scale <2, 3, 4> translate -x } box { 0, 1 rotate y*30 }");
+  CHECK(s.boxes[0].lo == Vec3(-1, 0, 0));
+  CHECK(s.boxes[0].hi == Vec3(1, 3, 4));
+  CHECK_FALSE(s.boxes[0].has_xform);
+  CHECK(s.boxes[1].has_xform);
+  // A plane's normal goes through the inverse transpose.
+  s = load("plane { y, 1 scale <1, 2, 1> translate x }");
+  CHECK(near(s.planes[0].normal, Vec3(0, 1, 0)));
+  CHECK(s.planes[0].offset == Approx(2.0f));
+}
+
+TEST_CASE("union and object pass textures and transforms to their children", "[unit]") {
+  Scene s = load(R"(
+    union {
+      sphere { 0, 1 }
+      sphere { x, 1 pigment { rgb 1 } }
+      pigment { rgb 0.5 }
+      translate y
+    })");
+  REQUIRE(s.spheres.size() == 2);
+  CHECK(s.materials[s.spheres[0].material].albedo == Rgb(0.5f * 0.6f));  // inherited, default diffuse 0.6
+  CHECK(s.materials[s.spheres[1].material].albedo == Rgb(0.6f));          // its own texture wins
+  CHECK(s.spheres[1].center == Vec3(1, 1, 0));
+  s = load(R"(
+    #declare Ball = sphere { 0, 1 texture { pigment { rgb 0.2 } finish { diffuse 1 } } }
+    #declare Pair = union { object { Ball } object { Ball translate 2*x } }
+    object { Pair translate z }
+    object { Ball pigment { rgb 0.7 } }
+  )");
+  REQUIRE(s.spheres.size() == 3);
+  CHECK(s.spheres[0].center == Vec3(0, 0, 1));
+  CHECK(s.spheres[1].center == Vec3(2, 0, 1));
+  CHECK(s.materials[s.spheres[1].material].albedo == Rgb(0.2f));
+  // object { Declared pigment { } } changes the declared object's pigment, keeps its finish.
+  CHECK(s.materials[s.spheres[2].material].albedo == Rgb(0.7f));
+  int unions = 0, objects = 0;
+  for (const auto& [k, n] : s.object_counts) {
+    if (k == "union") unions = n;
+    if (k == "object") objects = n;
+  }
+  CHECK(unions == 1);
+  CHECK(objects == 4);
+}
+
+TEST_CASE("polygon closing rules", "[unit]") {
+  // A loop closes when its first point returns; the next point starts the next loop (a hole).
+  Scene s = load("polygon { 10, <0,0>, <4,0>, <4,4>, <0,4>, <0,0>, <1,1>, <2,1>, <2,2>, <1,2>, <1,1> }");
+  REQUIRE(s.polygons.size() == 1);
+  REQUIRE(s.polygons[0].loops.size() == 2);
+  CHECK(s.polygons[0].loops[0].size() == 4);
+  CHECK(s.polygons[0].loops[1][0] == Vec3(1, 1, 0));
+  // Unclosed: POV-Ray closes it and warns.
+  s = load("polygon { 4, <0,0>, <1,0>, <1,1>, <0,1> }");
+  REQUIRE(s.polygons[0].loops.size() == 1);
+  CHECK(s.polygons[0].loops[0].size() == 4);
+  bool warned = false;
+  for (const auto& w : s.warnings) warned = warned || w.find("not closed") != std::string::npos;
+  CHECK(warned);
+}
+
+TEST_CASE("mesh and mesh2 with normals indices and textures", "[unit]") {
+  Scene s = load(R"(
+    #declare T = texture { pigment { rgb 1 } finish { diffuse 1 } }
+    mesh {
+      triangle { <0,0,0>, <1,0,0>, <0,1,0> texture { T } }
+      smooth_triangle { <0,0,1>, <0,0,3>, <1,0,1>, z, <0,1,1>, z }
+      pigment { rgb 0.5 }
+      translate x
+    })");
+  REQUIRE(s.triangles.size() == 2);
+  CHECK(s.triangles[0].p[1] == Vec3(2, 0, 0));
+  CHECK(s.materials[s.triangles[0].material].albedo == Rgb(1.0f));
+  CHECK(s.materials[s.triangles[1].material].albedo == Rgb(0.3f));
+  CHECK(s.triangles[1].n[0] == Vec3(0, 0, 1));
+  s = load(R"(
+    mesh2 {
+      vertex_vectors { 4, <0,0,0>, <1,0,0>, <1,1,0>, <0,1,0> }
+      normal_vectors { 2, z, <0, 0, -2> }
+      face_indices { 2, <0,1,2>, <0,2,3> }
+      normal_indices { 2, <0,0,0>, <1,1,1> }
+    })");
+  REQUIRE(s.triangles.size() == 2);
+  CHECK(s.triangles[1].p[2] == Vec3(0, 1, 0));
+  CHECK(s.triangles[1].n[0] == Vec3(0, 0, -1));
+  // Without normal_indices the vertex indices index the normals.
+  s = load("mesh2 { vertex_vectors { 3, 0, x, y } normal_vectors { 3, z, z, -z } face_indices { 1, <2, 1, 0> } }");
+  CHECK(s.triangles[0].n[0] == Vec3(0, 0, -1));
+}
+
+TEST_CASE("camera defaults angle and look_at follow POV-Ray", "[unit]") {
+  CameraDesc c = load("camera { }").camera;
+  CHECK(c.location == Vec3(0));
+  CHECK(c.direction == Vec3(0, 0, 1));
+  CHECK(c.right == Vec3(1.33f, 0, 0));
+  CHECK(c.up == Vec3(0, 1, 0));
+  CHECK(c.focal_distance == 1.0f);  // |direction| when focal_point is omitted
+  CHECK_FALSE(c.has_lens());
+  // angle: the full horizontal field of view; |direction| = |right| / (2 tan(angle/2)).
+  c = load("camera { right x angle 90 }").camera;
+  CHECK(c.direction.z == Approx(0.5f));
+  // look_at: right = cross(sky, forward); the camera at +x looking at the origin equals the default
+  // camera turned by rotate -90*y (the transform path, independent of the look_at rule).
+  CameraDesc a = load("camera { location <5, 0, 0> look_at 0 }").camera;
+  CameraDesc b = load("camera { location <0, 0, -5> rotate -90*y }").camera;
+  CHECK(near(a.location, b.location));
+  CHECK(near(a.direction, b.direction));
+  CHECK(near(a.right, b.right));
+  CHECK(near(a.up, b.up));
+  CHECK(near(a.right, Vec3(0, 0, 1.33f)));
+  // A negative right (written handedness) keeps its sign through look_at.
+  c = load("camera { location <0, 0, -5> right -x look_at 0 }").camera;
+  CHECK(near(c.right, Vec3(-1, 0, 0)));
+  // Tilted view: up = cross(D, R), orthogonal to the view and lengths kept.
+  c = load("camera { location <0, 3, -4> up 2*y look_at 0 }").camera;
+  CHECK(glm::dot(c.up, c.direction) == Approx(0.0f).margin(1e-6));
+  CHECK(glm::length(c.up) == Approx(2.0f));
+  CHECK(near(glm::normalize(c.direction), Vec3(0, -0.6f, 0.8f)));
+  // sky changes the roll.
+  c = load("camera { location <0, 0, -5> sky x look_at 0 }").camera;
+  CHECK(near(c.right, Vec3(0, -1.33f, 0)));
+  // Focal distance is Euclidean |focal_point - location|; the aperture makes a lens.
+  c = load("camera { location <0, 0, -5> look_at 0 aperture 0.8 focal_point <3, 0, -1> blur_samples 4, 16 }").camera;
+  CHECK(c.focal_distance == Approx(5.0f));
+  CHECK(c.has_lens());
+  CHECK(c.lens_radius() == Approx(0.2f));
+  CHECK(c.blur_samples == 16);
+  CHECK(load("camera { orthographic location <0, 0, -1> }").camera.projection == CameraDesc::Projection::Orthographic);
+  // The last camera is used, with a warning, and a declared camera can be reused and modified.
+  Scene s = load("#declare C = camera { location <1, 2, 3> } camera { C translate x } camera { C }");
+  CHECK(s.camera.location == Vec3(1, 2, 3));
+  CHECK(load("#declare C = camera { location <1, 2, 3> } camera { C translate x }").camera.location == Vec3(2, 2, 3));
+}
+
+TEST_CASE("light_source kinds and modifiers", "[unit]") {
+  Scene s = load(R"(
+    light_source { <0, 5, 0>, rgb <1, 2, 3> fade_distance 2 fade_power 2 }
+    light_source { <0, 5, 0>, 1 spotlight point_at 0 radius 20 falloff 40 tightness 3 }
+    light_source { <0, 5, 0>, 1 parallel point_at 0 shadowless translate x }
+    light_source { 0, 1 area_light <1, 0, 0>, <0, 0, 2>, 4, 2 jitter adaptive 1 circular area_illumination on }
+  )");
+  REQUIRE(s.pov_lights.size() == 4);
+  const PovLight& p = s.pov_lights[0];
+  CHECK(p.kind == PovLight::Kind::Point);
+  CHECK(p.color == Rgb(1, 2, 3));
+  CHECK(p.fade(2.0f) == Approx(1.0f));  // 2 / (1 + (d/FD)^P)
+  CHECK(p.fade(0.0f) == Approx(2.0f));
+  CHECK(p.fade(4.0f) == Approx(0.4f));
+  const PovLight& spot = s.pov_lights[1];
+  CHECK(spot.kind == PovLight::Kind::Spot);
+  CHECK(spot.radius_deg == 20.0f);
+  CHECK(spot.falloff_deg == 40.0f);
+  CHECK(spot.tightness == 3.0f);
+  CHECK(spot.spot(Vec3(0, -1, 0)) == Approx(1.0f));  // on the axis
+  float c30 = std::cos(30.0f * kPi / 180.0f), s30 = std::sin(30.0f * kPi / 180.0f);
+  float t = (c30 - std::cos(40.0f * kPi / 180.0f)) / (std::cos(20.0f * kPi / 180.0f) - std::cos(40.0f * kPi / 180.0f));
+  CHECK(spot.spot(Vec3(s30, -c30, 0)) == Approx(std::pow(c30, 3.0f) * t * t * (3 - 2 * t)));
+  CHECK(spot.spot(Vec3(std::sin(0.8f), -std::cos(0.8f), 0)) == 0.0f);  // 45.8 degrees: outside falloff
+  CHECK(s.pov_lights[2].kind == PovLight::Kind::Parallel);
+  CHECK(s.pov_lights[2].position == Vec3(1, 5, 0));
+  CHECK(s.pov_lights[2].point_at == Vec3(1, 0, 0));  // transforms move point_at too
+  CHECK(s.pov_lights[2].shadowless);
+  const PovLight& a = s.pov_lights[3];
+  CHECK(a.area);
+  CHECK(a.size1 == 4);
+  CHECK(a.size2 == 2);
+  CHECK(a.jitter);
+  CHECK(a.circular);
+  CHECK(a.adaptive == 1);
+  CHECK(a.area_illumination);
+  CHECK(a.lightlet(0, 0) == Vec3(-0.5f, 0, -1));  // the grid reaches the corners
+  CHECK(a.lightlet(3, 1) == Vec3(0.5f, 0, 1));
+  CHECK(s.effects.area_lights);
+  CHECK(s.effects.point_lights);
+  // spotlight resets radius, falloff and tightness (parse.cpp), so order matters.
+  s = load("light_source { 0, 1 radius 10 spotlight point_at y }");
+  CHECK(s.pov_lights[0].radius_deg == 30.0f);
+  CHECK(s.pov_lights[0].falloff_deg == 45.0f);
+}
+
+TEST_CASE("looks_like sits at the light and declared lights are reused", "[unit]") {
+  Scene s = load(R"(
+    #declare Tile = light_source { <0, 0, 0>, 1
+      looks_like { sphere { 0, 0.25 pigment { rgb 1 } finish { emission 3 } } } }
+    object { Tile translate <1, 4, 0> }
+    object { Tile translate <-1, 4, 0> }
+    light_source { Tile translate z }
+  )");
+  REQUIRE(s.pov_lights.size() == 3);
+  CHECK(s.pov_lights[1].position == Vec3(-1, 4, 0));
+  CHECK(s.pov_lights[2].position == Vec3(0, 0, 1));
+  REQUIRE(s.spheres.size() == 3);
+  CHECK(s.spheres[0].center == Vec3(1, 4, 0));
+  CHECK(s.spheres[0].no_shadow);
+  CHECK(s.materials[s.spheres[0].material].emission == Rgb(3.0f));
+  CHECK(s.emitters.size() == 3);
+  CHECK(s.effects.emissive_surfaces);
+}
+
+TEST_CASE("ris.inc lights are native physical lights", "[unit]") {
+  Scene s = load(R"(
+    #include "ris.inc"
+    RectLight(<0, 2, 0>, <0.5, 0, 0>, <0, 0, -0.25>, rgb <10, 20, 30>)
+    SphereLight(<1, 1, 1>, 0.5, 4)
+    PointLight(<0, 3, 0>, 7)
+    object { RectLight(<0, 0, 0>, x, z, 1) translate y }
+  )");
+  REQUIRE(s.area_lights.size() == 3);
+  const AreaLight& r = s.area_lights[0];
+  CHECK(r.kind == AreaLight::Kind::Rect);
+  CHECK(r.le == Rgb(10, 20, 30));
+  CHECK(r.edge1 == Vec3(0.5f, 0, 0));
+  REQUIRE(r.first >= 0);
+  // Both triangles face cross(edge1, edge2) = (0, 0.125, 0) (here +y) and cover the parallelogram.
+  for (int k = 0; k < 2; ++k) {
+    const Triangle& t = s.triangles.at(r.first + k);
+    Vec3 n = glm::cross(t.p[1] - t.p[0], t.p[2] - t.p[0]);
+    CHECK(glm::dot(n, glm::cross(r.edge1, r.edge2)) > 0.0f);
+    CHECK(glm::length(n) * 0.5f == Approx(0.0625f));
+    CHECK(t.light == 0);
+    const Material& m = s.materials[t.material];
+    CHECK(m.emission == Rgb(10, 20, 30));
+    CHECK(m.one_sided);
+    CHECK(m.albedo == Rgb(0.0f));  // emitters reflect nothing
+  }
+  const AreaLight& sp = s.area_lights[1];
+  CHECK(sp.kind == AreaLight::Kind::Sphere);
+  CHECK(sp.radius == 0.5f);
+  CHECK(s.spheres.at(sp.first).center == Vec3(1, 1, 1));
+  CHECK_FALSE(s.materials[s.spheres[sp.first].material].one_sided);
+  REQUIRE(s.point_lights.size() == 1);
+  CHECK(s.point_lights[0].intensity == Rgb(7.0f));
+  CHECK(s.area_lights[2].center == Vec3(0, 1, 0));
+  CHECK(s.effects.area_lights);
+  CHECK(s.effects.point_lights);
+  CHECK_FALSE(s.effects.emissive_surfaces);  // ris.inc geometry is a light, not an emissive surface
+}
+
+TEST_CASE("materials map POV-Ray finishes to the physical model", "[unit]") {
+  Scene s = load(R"(
+    #declare Glass = texture { pigment { rgbf 1 } finish { ambient 0 diffuse 0 reflection { 0, 1 fresnel on } conserve_energy } }
+    sphere { 0, 1 }
+    sphere { 0, 1 pigment { rgb 0.5 } }
+    sphere { 0, 1 pigment { rgb 0.5 } finish { ambient 0.3 diffuse 0.9 phong 0.4 phong_size 25 } }
+    sphere { 0, 1 pigment { rgb 1 } finish { diffuse 0 reflection 0.8 } }
+    sphere { 0, 1 texture { Glass } interior { ior 1.5 } }
+    sphere { 0, 1 pigment { rgb <1, 0.5, 0.25> } finish { diffuse 0 emission 4 } }
+    sphere { 0, 1 pigment { rgb 1 } finish { diffuse albedo 0.5 brilliance 3 } }
+  )");
+  auto m = [&](int i) { return s.materials[s.spheres.at(i).material]; };
+  CHECK(m(0).albedo == Rgb(0.0f));  // POV's default pigment is black
+  CHECK(m(1).albedo == Rgb(0.3f));  // default diffuse 0.6
+  CHECK(m(2).albedo == Rgb(0.45f));  // ambient ignored
+  CHECK(m(2).phong_ks == 0.4f);
+  CHECK(m(2).phong_n == 25.0f);
+  CHECK(m(3).mirror == Rgb(0.8f));
+  CHECK_FALSE(m(3).mirror_fresnel);
+  CHECK(m(4).dielectric);
+  CHECK(m(4).ior == 1.5f);
+  CHECK(m(4).mirror_fresnel);
+  CHECK(m(4).transmission == Rgb(1.0f));
+  CHECK(m(5).emission == Rgb(4, 2, 1));
+  CHECK(m(5).is_emitter());
+  CHECK(m(6).albedo == Rgb(1.0f));  // diffuse albedo multiplies by (brilliance + 1) / 2
+  CHECK(s.effects.glossy);
+  CHECK(s.effects.specular);
+  CHECK(s.effects.emissive_surfaces);
+  // #default finish applies to textures that give none.
+  s = load("#default { finish { diffuse 1 } } sphere { 0, 1 pigment { rgb 0.5 } }");
+  CHECK(s.materials[s.spheres[0].material].albedo == Rgb(0.5f));
+}
+
+TEST_CASE("global_settings are read or reported as ignored", "[unit]") {
+  Scene s = load("#version 3.7; global_settings { assumed_gamma 1.0 max_trace_level 12 adc_bailout 0 "
+                 "ambient_light 0 radiosity { count 300 brightness 1 } noise_generator 2 }");
+  CHECK(s.max_trace_level == 12);
+  CHECK(s.adc_bailout == 0.0f);
+  int ignored = 0;
+  for (const auto& w : s.warnings) ignored += w.find("ignored") != std::string::npos;
+  CHECK(ignored == 3);  // ambient_light, radiosity, noise_generator
+}
+
+TEST_CASE("includes resolve beside the including file then in include dirs", "[unit]") {
+  namespace fs = std::filesystem;
+  fs::path dir = fs::path(RIS_TEST_OUTPUT_DIR) / "scene_include";
+  fs::create_directories(dir / "lib");
+  std::ofstream(dir / "inner.inc") << "#local L = 3;\n#declare R = L * 2;\n";
+  std::ofstream(dir / "lib" / "shared.inc") << "#declare S = 5;\n";
+  std::ofstream(dir / "main.pov") << "#include \"inner.inc\"\n#include \"shared.inc\"\nsphere { <R, S, 0>, 1 }\n";
+  LoadOptions o;
+  o.include_dirs.push_back((dir / "lib").string());
+  Scene s = load_scene((dir / "main.pov").string(), o);
+  CHECK(s.spheres.at(0).center == Vec3(6, 5, 0));
+  // #local stays inside its file.
+  std::ofstream(dir / "leak.pov") << "#include \"inner.inc\"\nsphere { <L, 0, 0>, 1 }\n";
+  CHECK_THROWS_WITH(load_scene((dir / "leak.pov").string(), o), Catch::Contains("undeclared identifier 'L'"));
+}
