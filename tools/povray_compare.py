@@ -5,7 +5,8 @@
 
 POV-Ray runs at the fair settings of references/povray-semantics.md § 9: single-threaded, linear
 half-float EXR, `+A0.0 +AM1 +R<k> +J` (k x k jittered samples plus the centre sample per pixel, a
-box filter), or `-A` when the scene has focal blur (which samples the pixel itself, § 5). A scene
+box filter), or `-A` when the scene has focal blur (which samples the pixel itself, § 5; the tool
+then renders a copy with `variance 0` so that every pixel gets exactly blur_samples rays). A scene
 that uses `clock` is rendered as N frames at the midpoint-stratified shutter times (i - 0.5)/N and
 averaged (§ 6). The chapter renders the same file at the same size, with `--spp` samples and
 `--seed`, to an EXR; its stats JSON gives its time.
@@ -137,28 +138,51 @@ def read_exr(path):
 
 # ---- scenes ---------------------------------------------------------------------------------------
 
-def strip_comments(text):
-    """SDL without // and (nesting) /* */ comments, and without strings."""
-    out, i, depth = [], 0, 0
+def code_mask(text):
+    """For each character of SDL text: True where it is code, False inside comments and strings
+    (// and nesting /* */ comments)."""
+    mask, i, depth = [True] * len(text), 0, 0
     while i < len(text):
         if text.startswith('/*', i):
             depth += 1
+            mask[i:i + 2] = [False, False]
             i += 2
         elif depth and text.startswith('*/', i):
             depth -= 1
+            mask[i:i + 2] = [False, False]
             i += 2
         elif depth:
+            mask[i] = False
             i += 1
-        elif text.startswith('//', i):
-            j = text.find('\n', i)
-            i = len(text) if j < 0 else j
-        elif text[i] == '"':
-            j = text.find('"', i + 1)
-            i = len(text) if j < 0 else j + 1
+        elif text.startswith('//', i) or text[i] == '"':
+            j = text.find('\n', i) if text[i] == '/' else text.find('"', i + 1) + 1
+            j = len(text) if j <= 0 else j
+            mask[i:j] = [False] * (j - i)
+            i = j
         else:
-            out.append(text[i])
             i += 1
-    return ''.join(out)
+    return mask
+
+
+def strip_comments(text):
+    """SDL without comments and strings."""
+    mask = code_mask(text)
+    return ''.join(c if m else ' ' for c, m in zip(text, mask))
+
+
+def exact_blur_copy(scene, work):
+    """A copy of the scene whose focal blur takes exactly blur_samples rays per pixel: POV-Ray's
+    `confidence 0.999999 variance 0` (povray-semantics.md § 5; outside DESIGN's subset, so the
+    scenes do not carry it) inserted before every `blur_samples` outside comments."""
+    text = open(scene).read()
+    mask = code_mask(text)
+    spots = [m.start() for m in re.finditer(r'\bblur_samples\b', text) if mask[m.start()]]
+    for pos in reversed(spots):
+        text = text[:pos] + 'confidence 0.999999 variance 0 ' + text[pos:]
+    copy = os.path.join(work, 'exact_blur_' + os.path.basename(scene))
+    with open(copy, 'w') as f:
+        f.write(text)
+    return copy
 
 
 def scene_features(path):
@@ -185,7 +209,8 @@ def render_povray(scene, work, args, features):
     frames = args.frames if features['clock'] else 1
     if frames > 1:
         base += ['+KFI1', '+KFF%d' % frames, '+KI%.9g' % (0.5 / frames), '+KF%.9g' % (1 - 0.5 / frames)]
-    cmd = base + ['Declare=%s' % d for d in args.pov_declare] + ['+Opov.exr', scene]
+    pov_scene = exact_blur_copy(scene, work) if features['focal_blur'] else scene
+    cmd = base + ['Declare=%s' % d for d in args.pov_declare] + ['+Opov.exr', pov_scene]
     status, seconds = run(cmd, work, os.path.join(work, 'povray.log'))
     log = open(os.path.join(work, 'povray.log')).read()
     if status != 0:
