@@ -1,0 +1,167 @@
+// Bad input: every malformed-input class gives a SceneError with the right place and a message that
+// names the problem, never a crash, a hang or a silent skip; ris_scene exits 2 and writes nothing.
+#include <catch2/catch.hpp>
+
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "common/scene/loader.hpp"
+
+using namespace ris;
+
+namespace {
+SceneError error_of(const std::string& text) {
+  try {
+    load_scene_from_string(text, "bad.pov");
+  } catch (const SceneError& e) {
+    return e;
+  }
+  FAIL("no error for: " << text);
+  return SceneError("", 0, 0, "");
+}
+
+void check_error(const std::string& text, const std::string& words, int line, int col) {
+  SceneError e = error_of(text);
+  INFO(text << "\n -> " << e.what());
+  CHECK(e.message().find(words) != std::string::npos);
+  CHECK(e.line() == line);
+  CHECK(e.column() == col);
+}
+}  // namespace
+
+TEST_CASE("every number must be finite", "[unit]") {
+  check_error("#declare A = 1/0;", "division by zero", 1, 15);
+  check_error("#declare A = 1e999;", "out of range", 1, 14);
+  check_error("sphere { 0, sqrt(-1) }", "sqrt of a negative", 1, 13);
+  check_error("#declare A = pow(10, 400);", "not a finite number", 1, 14);
+  check_error("#declare A = log(0);", "log of a number", 1, 14);
+  check_error("#declare A = <1, 2, 3> / <1, 0, 1>;", "division by zero", 1, 24);
+  check_error("#declare A = vnormalize(<0, 0, 0>);", "zero vector", 1, 14);
+  check_error("#declare A = 1e300 * 1e300;", "not a finite number", 1, 20);
+}
+
+TEST_CASE("unknown keywords and unsupported constructs are named", "[unit]") {
+  check_error("foo { }", "undeclared identifier 'foo'", 1, 1);
+  check_error("\n  difference { box { 0, 1 } sphere { 0, 1 } }", "CSG difference", 2, 3);
+  check_error("cylinder { 0, y, 1 }", "cylinder", 1, 1);
+  check_error("#macro M() #end", "#macro is outside the ris subset", 1, 1);
+  check_error("#if (1) #end", "#if is outside the ris subset", 1, 1);
+  check_error("sphere { 0, 1 pigment { checker } }", "pigment pattern 'checker'", 1, 25);
+  check_error("sphere { 0, 1 normal { bumps 1 } }", "normal { }", 1, 15);
+  check_error("sphere { 0, 1 finish { irid { 0.3 } } }", "irid", 1, 24);
+  check_error("camera { fisheye }", "fisheye", 1, 10);
+  check_error("sphere { 0, 1 frobnicate }", "expected an object modifier", 1, 15);
+  check_error("sky_sphere { pigment { rgb 1 } }", "sky_sphere", 1, 1);
+  check_error("RectLight(0, x, z, 1)", "#include \"ris.inc\"", 1, 1);
+  check_error("#include \"textures.inc\"", "not found", 1, 10);
+  check_error("global_settings { max_trace_level 1.5 }", "whole number", 1, 35);
+}
+
+TEST_CASE("syntax errors point at the offending token", "[unit]") {
+  check_error("sphere { 0 1 }", "expected ','", 1, 12);
+  check_error("sphere { 0, 1", "found end of file", 1, 14);
+  check_error("sphere { <1, 2, 3, 4, 5, 6>, 1 }", "2 to 5 components", 1, 10);
+  check_error("sphere { <1, 2 1 }", "expected ',' or '>'", 1, 16);
+  check_error("#declare = 3;", "identifier to declare", 1, 10);
+  check_error("#declare x = 3;", "reserved word", 1, 10);
+  check_error("box { 0, 1 } @", "unexpected character '@'", 1, 14);
+  check_error(std::string("box { 0, 1 }\n\0", 14), "NUL byte", 2, 1);
+  check_error("/* open /* nested */ still open", "unterminated comment", 1, 1);
+  check_error("#include \"abc", "unterminated string", 1, 10);
+  check_error("#declare A = sphere { 0, 1 }\nA", "object { A }", 2, 1);
+  check_error("#declare A = 1; object { A }", "not an object", 1, 26);
+}
+
+TEST_CASE("counts and indices are checked", "[unit]") {
+  check_error("polygon { 4, <0,0>, <1,0>, <1,1> }", "4 points announced, 3 given", 1, 34);
+  check_error("polygon { 2, <0,0>, <1,0> }", "whole number in [3", 1, 11);
+  check_error("mesh2 { vertex_vectors { 3, 0, x, y } face_indices { 1, <0, 1, 3> } }", "not an index in [0, 3)", 1, 57);
+  check_error("mesh2 { vertex_vectors { 3, 0, x, y } face_indices { 1, <0, 1, -1> } }", "not an index", 1, 57);
+  check_error("mesh2 { vertex_vectors { 3, 0, x, y } face_indices { 1, <0, 1, 0.5> } }", "not an index", 1, 57);
+  check_error("mesh2 { vertex_vectors { 3, 0, x } face_indices { 1, <0, 1, 2> } }", "3 items announced, 2 given", 1, 34);
+  check_error("mesh2 { vertex_vectors { 2, 0, x, y } face_indices { 1, <0, 1, 1> } }", "more items than announced", 1, 33);
+  check_error("mesh2 { vertex_vectors { 3, 0, x, y } normal_vectors { 1, z } face_indices { 1, <0, 1, 2> } "
+              "normal_indices { 1, <0, 0, 1> } }", "normal index 1.000000 is not an index in [0, 1)", 1, 113);
+  check_error("mesh2 { vertex_vectors { 3, 0, x, y } face_indices { 1e9, <0, 1, 2> } }", "whole number", 1, 54);
+  check_error("light_source { 0, 1 area_light x, z, 0, 4 }", "whole number in [1, 1024]", 1, 38);
+}
+
+TEST_CASE("nesting include depth and token length are bounded", "[unit]") {
+  std::string deep = "#declare A = " + std::string(5000, '(') + "1" + std::string(5000, ')') + ";";
+  CHECK(error_of(deep).message().find("nesting deeper than") != std::string::npos);
+  std::string unions;
+  for (int i = 0; i < 300; ++i) unions += "union { ";
+  CHECK(error_of(unions).message().find("nesting deeper than") != std::string::npos);
+  std::string minus = "#declare A = " + std::string(100000, '-') + "1;";
+  CHECK(error_of(minus).message().find("nesting deeper than") != std::string::npos);
+  check_error("#declare " + std::string(300, 'a') + " = 1;", "identifier longer than", 1, 10);
+  check_error("#declare A = " + std::string(300, '1') + ";", "number longer than", 1, 14);
+
+  namespace fs = std::filesystem;
+  fs::path dir = fs::path(RIS_TEST_OUTPUT_DIR) / "scene_errors";
+  fs::create_directories(dir);
+  std::ofstream(dir / "self.inc") << "#include \"self.inc\"\n";
+  std::ofstream(dir / "main.pov") << "#version 3.7;\n#include \"self.inc\"\n";
+  try {
+    load_scene((dir / "main.pov").string());
+    FAIL("self-inclusion loaded");
+  } catch (const SceneError& e) {
+    CHECK(e.message().find("#include nested deeper than 16") != std::string::npos);
+    CHECK(e.include_chain().size() == 16);
+    CHECK(e.include_chain().back().find("main.pov:2") != std::string::npos);
+  }
+}
+
+TEST_CASE("only transforms sphere placement and the camera may use clock", "[unit]") {
+  check_error("box { <clock, 0, 0>, 1 }", "changes with clock", 1, 7);
+  check_error("sphere { 0, 1 pigment { rgb clock } }", "changes with clock", 1, 29);
+  check_error("light_source { 0, 1 translate clock*x }", "moving lights are not supported", 1, 1);
+  CHECK_NOTHROW(load_scene_from_string("box { <clock*0, 0, 0>, 1 }", "ok.pov"));  // constant: fine
+  check_error("sphere { 0, 1 scale <1, 0, 1> }", "scale by 0", 1, 15);
+  check_error("sphere { 0, -1 }", "radius must be a positive", 1, 1);
+  check_error("camera { location 0 look_at 0 }", "look_at is the camera location", 1, 21);
+  check_error("camera { location <0, 5, 0> look_at 0 }", "parallel to sky", 1, 29);
+  check_error("#include \"ris.inc\"\nRectLight(0, x, 2*x, 1)", "parallel", 2, 1);
+}
+
+TEST_CASE("errors print as FILE LINE COL with the line a caret and the include chain", "[unit]") {
+  SceneError e = error_of("#version 3.7;\nsphere { 0, 1 }\n  box { 0, 1/0 }\n");
+  std::string text = format_scene_error(e);
+  CHECK(text == "bad.pov:3:13: error: division by zero\n  \x20 box { 0, 1/0 }\n              ^\n");
+
+  namespace fs = std::filesystem;
+  fs::path dir = fs::path(RIS_TEST_OUTPUT_DIR) / "scene_errors";
+  fs::create_directories(dir);
+  std::ofstream(dir / "broken.inc") << "#declare Ok = 1;\n#declare Bad = sqrt(-Ok);\n";
+  std::ofstream(dir / "includer.pov") << "#version 3.7;\n#include \"broken.inc\"\n";
+  try {
+    load_scene((dir / "includer.pov").string());
+    FAIL("broken include loaded");
+  } catch (const SceneError& err) {
+    std::string shown = format_scene_error(err);
+    CHECK(shown.find("broken.inc:2:16: error: sqrt of a negative number") != std::string::npos);
+    CHECK(shown.find("  included from " + (dir / "includer.pov").string() + ":2\n") != std::string::npos);
+  }
+}
+
+TEST_CASE("ris_scene exits 2 on a bad scene and prints the error", "[unit]") {
+  namespace fs = std::filesystem;
+  fs::path dir = fs::path(RIS_TEST_OUTPUT_DIR) / "scene_errors";
+  fs::create_directories(dir);
+  fs::path bad = dir / "cli_bad.pov", out = dir / "cli_out.txt", err = dir / "cli_err.txt";
+  std::ofstream(bad) << "sphere { 0, 1 }\nmerge { }\n";
+  std::string cmd = std::string(RIS_BIN_DIR) + "/ris_scene --json " + bad.string() + " > " + out.string() + " 2> " +
+                    err.string();
+  int status = std::system(cmd.c_str());
+  REQUIRE(WIFEXITED(status));
+  CHECK(WEXITSTATUS(status) == 2);
+  std::ifstream e(err);
+  std::stringstream msg;
+  msg << e.rdbuf();
+  CHECK(msg.str().find(bad.string() + ":2:1: error: CSG merge") != std::string::npos);
+  CHECK(fs::file_size(out) == 0);
+}
