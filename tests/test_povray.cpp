@@ -66,13 +66,22 @@ const char* const kPrelude =
     "#include \"ris.inc\"\n";
 
 // An orthographic camera at height 0.5 looking straight down (-y) at the floor square
-// [-1, 1] x [-1, 1]: image right = +x, image up = +z (sky z), pixel (i, j) centre at
-// x = -1 + 2 (i + 0.5)/N, z = 1 - 2 (j + 0.5)/N. Lights above y = 0.5 are not in view.
+// [-1, 1] x [-1, 1]: image right = +x, image up = +z (sky z; the written direction -y keeps POV-Ray's
+// handedness test cross(up, direction) . right positive). Lights above y = 0.5 are not in view.
 const char* const kFloorCamera =
     "camera { orthographic location <0, 0.5, 0> direction -y look_at <0, 0, 0> sky z right x*2 up z*2 }\n";
 
+// The floor point seen through pixel (i, j)'s centre, from common/camera's orthographic rays for the
+// same camera: the light tests then also pin our orthographic camera to POV-Ray's.
 Vec3 floor_point(int i, int j, int n) {
-  return Vec3(-1.0f + 2.0f * (i + 0.5f) / n, 0.0f, 1.0f - 2.0f * (j + 0.5f) / n);
+  CameraDesc cam;
+  cam.projection = CameraDesc::Projection::Orthographic;
+  cam.location = Vec3(0, 0.5f, 0);
+  cam.direction = Vec3(0, -1, 0);
+  cam.right = Vec3(2, 0, 0);
+  cam.up = Vec3(0, 0, 2);
+  Ray ray = generate_ray(cam, n, n, Vec2(i + 0.5f, j + 0.5f), Vec2(0.0f), 0.0f);
+  return ray.at(-ray.origin.y / ray.dir.y);
 }
 
 // Renders the floor scene (no antialiasing: one ray through each pixel centre) and compares every
