@@ -3,6 +3,8 @@
 // at n^-0.5, and the MIS weights and combinations behave as Veach 1997, ch. 9 says.
 // Statistical tolerances are z-tests on the estimators' own standard errors, with fixed seeds.
 #include <catch2/catch.hpp>
+#include <sys/wait.h>
+
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
