@@ -78,6 +78,18 @@ CameraDesc make_look_at_camera(const Vec3& location, const Vec3& look_at, const 
   return cam;
 }
 
+CameraDesc make_orthographic_camera(const Vec3& location, const Vec3& direction, const Vec3& right,
+                                    const Vec3& up) {
+  CameraDesc cam;
+  cam.projection = CameraDesc::Projection::Orthographic;
+  cam.location = location;
+  cam.direction = direction;
+  cam.right = right;
+  cam.up = up;
+  cam.focal_distance = glm::length(direction);
+  return cam;
+}
+
 Vec3 film_direction(const CameraDesc& cam, int width, int height, Vec2 film_pos) {
   if (cam.projection == CameraDesc::Projection::Orthographic) return cam.direction;
   return cam.direction + film_offset(cam, width, height, film_pos);

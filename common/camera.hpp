@@ -37,6 +37,12 @@ struct CameraDesc {
 CameraDesc make_look_at_camera(const Vec3& location, const Vec3& look_at, const Vec3& sky,
                                float angle_deg, float aspect);
 
+// An orthographic camera built in code: parallel rays along `direction`, starting on the rectangle
+// location + [-1/2, 1/2] right + [-1/2, 1/2] up (e.g. one that exactly covers a receiver, for the
+// form-factor tests of analytic-oracles.md § A.4).
+CameraDesc make_orthographic_camera(const Vec3& location, const Vec3& direction, const Vec3& right,
+                                    const Vec3& up);
+
 // The pinhole ray through film position (u, v): D + (u/W - 0.5) R + (0.5 - v/H) U (§ 5). For an
 // orthographic camera the rays are parallel to D and start at location + (u/W - 0.5) R +
 // (0.5 - v/H) U. Not normalised.

@@ -91,12 +91,7 @@ TEST_CASE("angle is the full horizontal field of view", "[unit][ch01]") {
 }
 
 TEST_CASE("orthographic rays are parallel and their origins span R and U", "[unit][ch01]") {
-  CameraDesc cam;
-  cam.projection = CameraDesc::Projection::Orthographic;
-  cam.location = Vec3(0.5f, 0.5f, 0.5f);
-  cam.direction = Vec3(0, -1, 0);
-  cam.right = Vec3(1, 0, 0);
-  cam.up = Vec3(0, 0, 1);
+  CameraDesc cam = make_orthographic_camera(Vec3(0.5f), Vec3(0, -1, 0), Vec3(1, 0, 0), Vec3(0, 0, 1));
   cam.aperture = 0.8f;  // ignored: an orthographic camera has no lens
   CHECK_FALSE(cam.has_lens());
   Ray a = generate_ray(cam, kW, kH, Vec2(0, 0), Vec2(0.1f, 0.9f), 0.0f);

@@ -74,12 +74,7 @@ const char* const kFloorCamera =
 // The floor point seen through pixel (i, j)'s centre, from common/camera's orthographic rays for the
 // same camera: the light tests then also pin our orthographic camera to POV-Ray's.
 Vec3 floor_point(int i, int j, int n) {
-  CameraDesc cam;
-  cam.projection = CameraDesc::Projection::Orthographic;
-  cam.location = Vec3(0, 0.5f, 0);
-  cam.direction = Vec3(0, -1, 0);
-  cam.right = Vec3(2, 0, 0);
-  cam.up = Vec3(0, 0, 2);
+  CameraDesc cam = make_orthographic_camera(Vec3(0, 0.5f, 0), Vec3(0, -1, 0), Vec3(2, 0, 0), Vec3(0, 0, 2));
   Ray ray = generate_ray(cam, n, n, Vec2(i + 0.5f, j + 0.5f), Vec2(0.0f), 0.0f);
   return ray.at(-ray.origin.y / ray.dir.y);
 }
