@@ -1,0 +1,33 @@
+// phong: the energy-conserving modified Phong lobe (Lafortune and Willems 1994, "Using the modified
+// Phong reflectance model for physically based rendering", KU Leuven CW197), with Ks = 1:
+//   f(wo, wi) = (n + 2) / (2 pi) cos^n(alpha),  alpha = angle between wi and the mirror of wo,
+// sampled by its own lobe p(wi) = (n + 1) / (2 pi) cos^n(alpha) about the mirror direction
+// (common/sampling.hpp). Lobe samples below the horizon are discarded, so the pdf integrates to
+// the fraction of the lobe above the surface (analytic-oracles.md A.9, the 'frac' column).
+// Everything is in the local shading frame (+z the normal on wo's side, wo.z > 0).
+//
+// Precision (analytic-oracles.md D.8): cos^n(alpha) is exp(n log1p(-(1 - cos alpha))) with
+// 1 - cos alpha = |wi - r|^2 / 2, which keeps its relative accuracy for nearly parallel vectors
+// (and even for slightly non-unit ones), so exponents of 1e4 to 1e6 stay finite and consistent.
+#pragma once
+
+#include "common/math.hpp"
+
+namespace ris {
+
+// 1 - cos(alpha) between wi and the mirror direction of wo.
+float phong_one_minus_cos(const Vec3& wo, const Vec3& wi);
+// f / Ks: (n + 2)/(2 pi) cos^n(alpha) for wi.z > 0 and cos(alpha) > 0, else 0.
+float phong_f(const Vec3& wo, const Vec3& wi, float n);
+// The pdf per steradian of sample_phong: (n + 1)/(2 pi) cos^n(alpha) for wi.z > 0, else 0.
+float phong_pdf_sa(const Vec3& wo, const Vec3& wi, float n);
+
+struct PhongSample {
+  Vec3 wi{0.0f};
+  float weight = 0;  // f cos(theta_i) / pdf with Ks = 1: (n + 2)/(n + 1) cos(theta_i)
+  float pdf_sa = 0;
+};
+// Draws wi from the lobe about the mirror of wo; false when it lands on or below the horizon.
+bool sample_phong(const Vec3& wo, float n, Vec2 u, PhongSample* s);
+
+}  // namespace ris
