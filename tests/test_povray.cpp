@@ -272,3 +272,50 @@ TEST_CASE("furnace in POV-Ray shows its emission at every pixel", "[povray][ch08
   for (int y = 0; y < image.height; ++y)
     for (int x = 0; x < image.width; ++x) CHECK(image.pixel(x, y) == Rgb(1.0f));
 }
+
+// POV-Ray's focal blur is our thin lens: a small emissive sphere off the focal plane images to a
+// uniform disk whose radius R is the one common/camera predicts (lens radius aperture/4). R comes
+// from the image's second moment about its centroid, m2 = R^2/2 + rho^2/2 + 1/6 (the CoC disk
+// convolved with the sphere's own image disk of radius rho and the pixel box, whose second moments
+// add). POV-Ray measured 1.002 R; a lens of radius aperture/2 or /8 would be off by a factor 2.
+TEST_CASE("a defocused point in POV-Ray blurs to our circle of confusion", "[povray][ch05]") {
+  const int n = 192;
+  const char* const scene =
+      "#version 3.7;\n"
+      "global_settings { assumed_gamma 1.0 }\n"
+      "camera { location <0, 0, 0> look_at <0, 0, 1> right x*image_width/image_height angle 40\n"
+      "  aperture 1.6 focal_point <0, 0, 5> blur_samples 128 confidence 0.999999 variance 0 }\n"
+      "sphere { <0, 0, 10>, 0.1 texture { pigment { rgb 1 } finish { ambient 0 diffuse 0 emission 1 } } }\n";
+  ExrImage image = render_clean(write_test_file("coc.pov", scene), "coc", n, n, "-A");
+  CameraDesc cam = make_look_at_camera(Vec3(0), Vec3(0, 0, 1), Vec3(0, 1, 0), 40.0f, 1.0f);
+  cam.aperture = 1.6f;
+  cam.focal_distance = 5.0f;
+  Vec2 centre, rim;
+  REQUIRE(project_to_film(cam, n, n, Vec3(0, 0, 10), &centre));
+  REQUIRE(project_to_film_through_lens(cam, n, n, lens_point(cam, Vec2(0.5f, 0.0f)), Vec3(0, 0, 10), &rim));
+  const double coc_px = glm::length(rim - centre);
+  Vec2 sphere_edge;
+  REQUIRE(project_to_film(cam, n, n, Vec3(0.1f, 0, 10), &sphere_edge));
+  const double rho = glm::length(sphere_edge - centre);
+
+  double s = 0.0, sx = 0.0, sy = 0.0;
+  for (int y = 0; y < n; ++y)
+    for (int x = 0; x < n; ++x) {
+      double v = image.pixel(x, y).g;
+      s += v;
+      sx += v * (x + 0.5);
+      sy += v * (y + 0.5);
+    }
+  REQUIRE(s > 0.0);
+  const double cx = sx / s, cy = sy / s;
+  double m2 = 0.0;
+  for (int y = 0; y < n; ++y)
+    for (int x = 0; x < n; ++x) m2 += image.pixel(x, y).g * (sqr(x + 0.5 - cx) + sqr(y + 0.5 - cy));
+  m2 /= s;
+  const double measured = std::sqrt(2.0 * (m2 - 1.0 / 6.0) - rho * rho);
+  INFO("POV-Ray CoC radius " << measured << " px, ours " << coc_px << " px, centroid (" << cx << ", " << cy
+                             << "), ours (" << centre.x << ", " << centre.y << ")");
+  CHECK(measured == Approx(coc_px).epsilon(0.02));
+  CHECK(std::abs(cx - centre.x) < 0.5);
+  CHECK(std::abs(cy - centre.y) < 0.5);
+}
