@@ -118,6 +118,18 @@ class Flattener {
     return static_cast<int>(s_.motions.size()) - 1;
   }
 
+  // Shapes placed by the same chain of transforms (a moving union's children) share one motion.
+  int chain_motion(const Chain& chain) {
+    std::vector<const Node*> key;
+    for (const auto& n : chain)
+      if (!n->transforms.empty()) key.push_back(n.get());  // nodes without transforms place nothing
+    auto it = chain_motions_.find(key);
+    if (it != chain_motions_.end()) return it->second;
+    int id = add_motion(chain, [](double) { return DMat4(1.0); });
+    chain_motions_[key] = id;
+    return id;
+  }
+
   void shape(const Node& n, const Chain& chain, int material, bool no_shadow) {
     ShapeBase base;
     base.material = material;
@@ -160,7 +172,7 @@ class Flattener {
         bool moving = moves(chain, identity, m);
         bool axis_aligned = m[0][1] == 0 && m[0][2] == 0 && m[1][0] == 0 && m[1][2] == 0 && m[2][0] == 0 && m[2][1] == 0;
         if (moving) {
-          b.motion = add_motion(chain, identity);
+          b.motion = chain_motion(chain);
         } else if (axis_aligned) {
           DVec3 a = point(m, lo), c = point(m, hi);
           lo = glm::min(a, c), hi = glm::max(a, c);
@@ -179,7 +191,7 @@ class Flattener {
         static_cast<ShapeBase&>(pl) = base;
         DVec3 nrm = glm::normalize(n.points[0]);
         if (moves(chain, identity, m)) {
-          pl.motion = add_motion(chain, identity);
+          pl.motion = chain_motion(chain);
           pl.normal = f3(nrm);
           pl.offset = static_cast<float>(n.a);
         } else {
@@ -201,7 +213,7 @@ class Flattener {
         d.radius = static_cast<float>(n.a);
         d.hole_radius = static_cast<float>(n.b);
         if (moves(chain, identity, m)) {
-          d.motion = add_motion(chain, identity);
+          d.motion = chain_motion(chain);
         } else if (similarity(m, scale)) {
           d.center = f3(point(m, n.points[0]));
           d.normal = f3(normal(m, n.points[1]));
@@ -223,7 +235,7 @@ class Flattener {
     DMat4 m;
     auto identity = [](double) { return DMat4(1.0); };
     if (moves(chain, identity, m)) {
-      base.motion = add_motion(chain, identity);
+      base.motion = chain_motion(chain);
       m = DMat4(1.0);
     }
     std::vector<MeshFace> faces = n.faces;
@@ -260,7 +272,7 @@ class Flattener {
     DMat4 m;
     auto identity = [](double) { return DMat4(1.0); };
     if (moves(chain, identity, m)) {
-      base.motion = add_motion(chain, identity);
+      base.motion = chain_motion(chain);
       m = DMat4(1.0);
     }
     Polygon poly;
@@ -405,6 +417,7 @@ class Flattener {
   Scene& s_;
   const ParsedScene& p_;
   std::map<std::vector<float>, int> index_;
+  std::map<std::vector<const Node*>, int> chain_motions_;
 };
 
 template <class Shapes>
