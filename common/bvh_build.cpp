@@ -14,8 +14,19 @@ constexpr double kTraversalCost = 1.0;  // relative to one primitive test (SAH, 
 constexpr int kMaxSahDepth = 32;    // deeper, split at the object median: depth stays below 64
 constexpr uint32_t kParallelMin = 32768;
 
+// A primitive's box and index, moved around by the partitions (sequential memory at every level).
+struct PrimRef {
+  Vec3 lo;
+  uint32_t id;
+  Vec3 hi;
+  float pad;
+  float centroid(int axis) const { return 0.5f * lo[axis] + 0.5f * hi[axis]; }
+  Vec3 centroid() const { return 0.5f * lo + 0.5f * hi; }
+  Aabb box() const { return {lo, hi}; }
+};
+
 struct Bin {
-  Aabb box, centroids;
+  Aabb box;
   uint32_t count = 0;
 };
 
@@ -27,8 +38,7 @@ double half_area(const Aabb& b) {
 
 class Builder {
  public:
-  Builder(const std::vector<Aabb>& boxes, std::vector<uint32_t>& order, std::vector<Vec3>& centroids, int parallel_depth)
-      : boxes_(boxes), order_(order), centroids_(centroids), parallel_depth_(parallel_depth) {}
+  Builder(std::vector<PrimRef>& refs, int parallel_depth) : refs_(refs), parallel_depth_(parallel_depth) {}
 
   // Appends the subtree of order[begin, end) to out in depth-first order; returns its depth.
   int build(uint32_t begin, uint32_t end, const Aabb& box, const Aabb& cbox, int depth, std::vector<BvhNode>& out) {
@@ -52,8 +62,8 @@ class Builder {
     if (!split) {
       // Object median: always divides, and keeps degenerate inputs logarithmic in depth.
       mid = begin + n / 2;
-      std::nth_element(order_.begin() + begin, order_.begin() + mid, order_.begin() + end,
-                       [&](uint32_t a, uint32_t b) { return centroids_[a][axis] < centroids_[b][axis]; });
+      std::nth_element(refs_.begin() + begin, refs_.begin() + mid, refs_.begin() + end,
+                       [&](const PrimRef& a, const PrimRef& b) { return a.centroid(axis) < b.centroid(axis); });
       range_bounds(begin, mid, lbox, lcbox);
       range_bounds(mid, end, rbox, rcbox);
     }
@@ -92,8 +102,8 @@ class Builder {
     box = Aabb{};
     cbox = Aabb{};
     for (uint32_t i = begin; i < end; ++i) {
-      box.extend(boxes_[order_[i]]);
-      cbox.extend(centroids_[order_[i]]);
+      box.extend(refs_[i].box());
+      cbox.extend(refs_[i].centroid());
     }
   }
 
@@ -111,12 +121,13 @@ class Builder {
       scale[a] = (e > 0.0f && std::isfinite(e)) ? kBins / e : 0.0f;
     }
     for (uint32_t i = begin; i < end; ++i) {
-      uint32_t p = order_[i];
+      const PrimRef& p = refs_[i];
+      Vec3 c = p.centroid();
       for (int a = 0; a < 3; ++a) {
         if (scale[a] == 0.0f) continue;
-        Bin& b = bins[a][bin_of(centroids_[p][a], cbox.lo[a], scale[a])];
-        b.box.extend(boxes_[p]);
-        b.centroids.extend(centroids_[p]);
+        Bin& b = bins[a][bin_of(c[a], cbox.lo[a], scale[a])];
+        b.box.lo = glm::min(b.box.lo, p.lo);
+        b.box.hi = glm::max(b.box.hi, p.hi);
         ++b.count;
       }
     }
@@ -147,15 +158,13 @@ class Builder {
 
     axis = best_axis;
     float lo = cbox.lo[axis], s = scale[axis];
-    auto it = std::partition(order_.begin() + begin, order_.begin() + end,
-                             [&](uint32_t p) { return bin_of(centroids_[p][axis], lo, s) < best_plane; });
-    mid = static_cast<uint32_t>(it - order_.begin());
+    auto it = std::partition(refs_.begin() + begin, refs_.begin() + end,
+                             [&](const PrimRef& p) { return bin_of(p.centroid(axis), lo, s) < best_plane; });
+    mid = static_cast<uint32_t>(it - refs_.begin());
     lbox = lcbox = rbox = rcbox = Aabb{};
-    for (int k = 0; k < kBins; ++k) {
-      const Bin& b = bins[axis][k];
-      (k < best_plane ? lbox : rbox).extend(b.box);
-      (k < best_plane ? lcbox : rcbox).extend(b.centroids);
-    }
+    for (int k = 0; k < kBins; ++k) (k < best_plane ? lbox : rbox).extend(bins[axis][k].box);
+    for (uint32_t i = begin; i < mid; ++i) lcbox.extend(refs_[i].centroid());
+    for (uint32_t i = mid; i < end; ++i) rcbox.extend(refs_[i].centroid());
     return mid != begin && mid != end;
   }
 
@@ -164,9 +173,7 @@ class Builder {
     return std::clamp(b, 0, kBins - 1);
   }
 
-  const std::vector<Aabb>& boxes_;
-  std::vector<uint32_t>& order_;
-  std::vector<Vec3>& centroids_;
+  std::vector<PrimRef>& refs_;
   int parallel_depth_;
 };
 
@@ -180,22 +187,24 @@ bool finite_box(const Aabb& b) {
 
 BvhTree build_bvh_tree(const std::vector<Aabb>& boxes, int threads) {
   BvhTree tree;
-  std::vector<Vec3> centroids(boxes.size());
+  std::vector<PrimRef> refs;
+  refs.reserve(boxes.size());
   Aabb box, cbox;
   for (uint32_t i = 0; i < boxes.size(); ++i) {
     if (!finite_box(boxes[i])) continue;
-    tree.order.push_back(i);
-    centroids[i] = boxes[i].centroid();
+    refs.push_back(PrimRef{boxes[i].lo, i, boxes[i].hi, 0.0f});
     box.extend(boxes[i]);
-    cbox.extend(centroids[i]);
+    cbox.extend(refs.back().centroid());
   }
-  if (tree.order.empty()) return tree;
+  if (refs.empty()) return tree;
   if (threads <= 0) threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   int parallel_depth = 0;
   while ((1 << parallel_depth) < threads) ++parallel_depth;
-  Builder builder(boxes, tree.order, centroids, parallel_depth);
-  tree.nodes.reserve(2 * tree.order.size() / 3 + 1);
-  tree.depth = builder.build(0, static_cast<uint32_t>(tree.order.size()), box, cbox, 0, tree.nodes);
+  Builder builder(refs, parallel_depth);
+  tree.nodes.reserve(refs.size());
+  tree.depth = builder.build(0, static_cast<uint32_t>(refs.size()), box, cbox, 0, tree.nodes);
+  tree.order.resize(refs.size());
+  for (size_t i = 0; i < refs.size(); ++i) tree.order[i] = refs[i].id;
   return tree;
 }
 

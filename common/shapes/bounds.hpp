@@ -56,14 +56,18 @@ struct RaySlabs {
 // inside the slab, a conservative answer).
 inline bool slab_test(const Vec3& lo, const Vec3& hi, const RaySlabs& r, float tmax) {
   constexpr float kFarScale = 1.0f + 2.0f * gamma_bound(3);  // Ize 2013
-  const Vec3* corner[2] = {&lo, &hi};
-  float t0 = 0.0f, t1 = tmax;
-  for (int a = 0; a < 3; ++a) {
-    float tn = ((*corner[r.neg[a]])[a] - r.origin[a]) * r.inv_dir[a];
-    float tf = ((*corner[1 - r.neg[a]])[a] - r.origin[a]) * r.inv_dir[a] * kFarScale;
-    t0 = tn > t0 ? tn : t0;
-    t1 = tf < t1 ? tf : t1;
-  }
+  float tn_x = ((r.neg[0] ? hi.x : lo.x) - r.origin.x) * r.inv_dir.x;
+  float tf_x = ((r.neg[0] ? lo.x : hi.x) - r.origin.x) * r.inv_dir.x * kFarScale;
+  float tn_y = ((r.neg[1] ? hi.y : lo.y) - r.origin.y) * r.inv_dir.y;
+  float tf_y = ((r.neg[1] ? lo.y : hi.y) - r.origin.y) * r.inv_dir.y * kFarScale;
+  float tn_z = ((r.neg[2] ? hi.z : lo.z) - r.origin.z) * r.inv_dir.z;
+  float tf_z = ((r.neg[2] ? lo.z : hi.z) - r.origin.z) * r.inv_dir.z * kFarScale;
+  float t0 = tn_x > 0.0f ? tn_x : 0.0f;
+  float t1 = tf_x < tmax ? tf_x : tmax;
+  t0 = tn_y > t0 ? tn_y : t0;
+  t1 = tf_y < t1 ? tf_y : t1;
+  t0 = tn_z > t0 ? tn_z : t0;
+  t1 = tf_z < t1 ? tf_z : t1;
   return t0 <= t1;
 }
 

@@ -1,0 +1,394 @@
+// bench_bvh: our BVH against Embree 3 on the same triangles and the same rays, in the same run.
+// Scenes built in code: (a) a UV sphere of 1001 x 500 segments inside a 12-triangle box room,
+// (b) a Cornell box of 36 flat triangles with two UV spheres of 225 x 112 segments. Rays: primary
+// (512 x 512 pinhole), incoherent (area-weighted origins, cosine directions about the normal that
+// faces free space), shadow (surface points to random points on a ceiling light, finite tmax).
+// Both libraries trace the identical ray arrays; only the tracing loop is timed (best of a few
+// repetitions, since the machine is shared). Embree: RTC_BUILD_QUALITY_MEDIUM, rtcIntersect1 and
+// rtcOccluded1. Usage: bench_bvh [--json FILE] [--repeat N]
+#include "common/bvh.hpp"
+#include "common/rng.hpp"
+
+#include <chrono>
+#include <ctime>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#ifdef RIS_HAVE_EMBREE
+#include <embree3/rtcore.h>
+#endif
+
+using namespace ris;
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+struct BenchScene {
+  std::string name;
+  std::vector<Triangle> tris;
+  Triangle light[2];  // the ceiling light, two triangles
+  Vec3 eye, look_at;
+};
+
+// A UV sphere: `seg` segments around, `rings` from pole to pole, wound to face outward.
+void add_uv_sphere(std::vector<Triangle>& out, Vec3 c, float r, int seg, int rings) {
+  auto point = [&](int i, int j) {
+    float theta = kPi * float(j) / rings, phi = 2.0f * kPi * float(i % seg) / seg;
+    return c + r * Vec3(std::sin(theta) * std::cos(phi), std::cos(theta), std::sin(theta) * std::sin(phi));
+  };
+  for (int j = 0; j < rings; ++j)
+    for (int i = 0; i < seg; ++i) {
+      Vec3 a = point(i, j), b = point(i + 1, j), d = point(i, j + 1), e = point(i + 1, j + 1);
+      if (j > 0) out.push_back({a, b, e});
+      if (j < rings - 1) out.push_back({a, e, d});
+    }
+}
+
+// An axis-aligned box as 12 triangles, facing outward (inward when `inward`).
+void add_box(std::vector<Triangle>& out, Vec3 lo, Vec3 hi, bool inward) {
+  auto corner = [&](int k) { return Vec3(k & 1 ? hi.x : lo.x, k & 2 ? hi.y : lo.y, k & 4 ? hi.z : lo.z); };
+  const int faces[6][4] = {{0, 2, 6, 4}, {1, 5, 7, 3}, {0, 4, 5, 1}, {2, 3, 7, 6}, {0, 1, 3, 2}, {4, 6, 7, 5}};
+  for (const auto& f : faces) {
+    Vec3 a = corner(f[0]), b = corner(f[1]), c = corner(f[2]), d = corner(f[3]);
+    if (inward) std::swap(b, d);
+    out.push_back({a, b, c});
+    out.push_back({a, c, d});
+  }
+}
+
+BenchScene sphere_in_room() {
+  BenchScene s;
+  s.name = "sphere_in_room";
+  add_uv_sphere(s.tris, Vec3(0), 1.0f, 1001, 500);
+  add_box(s.tris, Vec3(-2), Vec3(2), true);
+  s.light[0] = {Vec3(-0.5f, 1.999f, -0.5f), Vec3(0.5f, 1.999f, -0.5f), Vec3(0.5f, 1.999f, 0.5f)};
+  s.light[1] = {Vec3(-0.5f, 1.999f, -0.5f), Vec3(0.5f, 1.999f, 0.5f), Vec3(-0.5f, 1.999f, 0.5f)};
+  s.eye = Vec3(0.3f, 0.4f, -1.95f);
+  s.look_at = Vec3(0);
+  return s;
+}
+
+BenchScene cornell_spheres() {
+  BenchScene s;
+  s.name = "cornell_spheres";
+  // Room (floor, ceiling, back, left, right: 10 triangles), two blocks (24), the light (2).
+  std::vector<Triangle> room;
+  add_box(room, Vec3(-1, 0, -1), Vec3(1, 2, 1), true);
+  for (size_t i = 0; i < room.size(); ++i)
+    if (i / 2 != 4) s.tris.push_back(room[i]);  // drop the front face (z = -1): the camera looks in
+  add_box(s.tris, Vec3(-0.7f, 0, -0.2f), Vec3(-0.1f, 1.2f, 0.5f), false);
+  add_box(s.tris, Vec3(0.1f, 0, -0.6f), Vec3(0.7f, 0.6f, 0.0f), false);
+  s.light[0] = {Vec3(-0.25f, 1.99f, -0.25f), Vec3(0.25f, 1.99f, 0.25f), Vec3(0.25f, 1.99f, -0.25f)};
+  s.light[1] = {Vec3(-0.25f, 1.99f, -0.25f), Vec3(-0.25f, 1.99f, 0.25f), Vec3(0.25f, 1.99f, 0.25f)};
+  s.tris.push_back(s.light[0]);
+  s.tris.push_back(s.light[1]);
+  add_uv_sphere(s.tris, Vec3(-0.4f, 1.5f, 0.1f), 0.3f, 225, 112);
+  add_uv_sphere(s.tris, Vec3(0.4f, 0.9f, -0.3f), 0.3f, 225, 112);
+  s.eye = Vec3(0, 1, -3.5f);
+  s.look_at = Vec3(0, 1, 0);
+  return s;
+}
+
+struct RaySet {
+  std::string name, kind;  // rays: primary | incoherent | shadow; kind: closest | any
+  std::vector<Ray> rays;
+};
+
+std::vector<Ray> primary_rays(const BenchScene& s, int res) {
+  Vec3 f = glm::normalize(s.look_at - s.eye), r = glm::normalize(glm::cross(Vec3(0, 1, 0), f)), u = glm::cross(f, r);
+  std::vector<Ray> rays;
+  for (int y = 0; y < res; ++y)
+    for (int x = 0; x < res; ++x) {
+      float px = (x + 0.5f) / res - 0.5f, py = 0.5f - (y + 0.5f) / res;
+      rays.push_back(Ray{s.eye, glm::normalize(f + px * r + py * u)});
+    }
+  return rays;
+}
+
+// Area-weighted points on the triangles, as hits (with their error bounds) to spawn rays from.
+std::vector<Hit> surface_points(const BenchScene& s, int n, Pcg32& rng) {
+  std::vector<double> cdf(s.tris.size());
+  double total = 0.0;
+  for (size_t i = 0; i < s.tris.size(); ++i) cdf[i] = total += s.tris[i].area();
+  std::vector<Hit> hits;
+  while (int(hits.size()) < n) {
+    double x = rng.next_double() * total;
+    size_t i = std::lower_bound(cdf.begin(), cdf.end(), x) - cdf.begin();
+    const Triangle& t = s.tris[std::min(i, s.tris.size() - 1)];
+    if (!(t.area() > 0.0f)) continue;
+    float su = std::sqrt(rng.next_float()), b1 = rng.next_float() * su, b0 = 1.0f - su;
+    Hit h;
+    h.p = triangle_point(t, TriangleHit{0.0f, b0, b1, 1.0f - b0 - b1}, h.p_error);
+    h.ng = t.normal();  // the scenes wind every triangle to face free space
+    h.prim = 0;
+    hits.push_back(h);
+  }
+  return hits;
+}
+
+std::vector<Ray> incoherent_rays(const std::vector<Hit>& points, Pcg32& rng) {
+  std::vector<Ray> rays;
+  for (const Hit& h : points) {
+    float r = std::sqrt(rng.next_float()), phi = 2.0f * kPi * rng.next_float();
+    Vec3 local(r * std::cos(phi), r * std::sin(phi), safe_sqrt(1.0f - r * r));
+    rays.push_back(spawn_ray(h, Frame(h.ng).to_world(local)));
+  }
+  return rays;
+}
+
+std::vector<Ray> shadow_rays(const BenchScene& s, const std::vector<Hit>& points, Pcg32& rng) {
+  std::vector<Ray> rays;
+  for (const Hit& h : points) {
+    const Triangle& t = s.light[rng.next_bounded(2)];
+    float su = std::sqrt(rng.next_float()), b1 = rng.next_float() * su, b0 = 1.0f - su;
+    rays.push_back(spawn_ray_to(h, b0 * t.p0 + b1 * t.p1 + (1.0f - b0 - b1) * t.p2));
+  }
+  return rays;
+}
+
+double thread_cpu_seconds() {
+  timespec ts;
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return double(ts.tv_sec) + 1e-9 * double(ts.tv_nsec);
+}
+
+struct Timing {
+  double wall = kInfinity;  // the figure reported: wall-clock time of the tracing loop
+  double cpu = kInfinity;   // CPU time summed over the threads (robust when the machine is busy)
+};
+
+// Runs body(first, last) over [0, n) on `threads` threads; keeps the best wall and CPU times.
+template <typename Body>
+void timed_parallel(size_t n, int threads, Timing& best, Body&& body) {
+  std::vector<double> cpu(threads, 0.0);
+  auto t0 = Clock::now();
+  std::vector<std::thread> pool;
+  for (int k = 0; k < threads; ++k)
+    pool.emplace_back([&, k] {
+      double c0 = thread_cpu_seconds();
+      body(n * k / threads, n * (k + 1) / threads);
+      cpu[k] = thread_cpu_seconds() - c0;
+    });
+  for (auto& th : pool) th.join();
+  double wall = seconds_since(t0), total = 0.0;
+  for (double c : cpu) total += c;
+  best.wall = std::min(best.wall, wall);
+  best.cpu = std::min(best.cpu, total);
+}
+
+#ifdef RIS_HAVE_EMBREE
+struct Embree {
+  RTCDevice device = nullptr;
+  RTCScene scene = nullptr;
+  double build_seconds = 0.0;
+
+  explicit Embree(const std::vector<Triangle>& tris) {
+    device = rtcNewDevice(nullptr);
+    auto t0 = Clock::now();
+    scene = rtcNewScene(device);
+    rtcSetSceneBuildQuality(scene, RTC_BUILD_QUALITY_MEDIUM);
+    RTCGeometry geom = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
+    auto* v = static_cast<float*>(
+        rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), 3 * tris.size()));
+    auto* idx = static_cast<unsigned*>(
+        rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned), tris.size()));
+    for (size_t i = 0; i < tris.size(); ++i) {
+      std::memcpy(v + 9 * i, &tris[i], 9 * sizeof(float));
+      for (int k = 0; k < 3; ++k) idx[3 * i + k] = unsigned(3 * i + k);
+    }
+    rtcCommitGeometry(geom);
+    rtcAttachGeometry(scene, geom);
+    rtcReleaseGeometry(geom);
+    rtcCommitScene(scene);
+    build_seconds = seconds_since(t0);
+  }
+  ~Embree() {
+    rtcReleaseScene(scene);
+    rtcReleaseDevice(device);
+  }
+  static RTCRay to_rtc(const Ray& r) {
+    RTCRay q;
+    q.org_x = r.origin.x, q.org_y = r.origin.y, q.org_z = r.origin.z;
+    q.dir_x = r.dir.x, q.dir_y = r.dir.y, q.dir_z = r.dir.z;
+    q.tnear = 0.0f, q.tfar = r.tmax, q.time = r.time;
+    q.mask = 0xffffffffu, q.id = 0, q.flags = 0;
+    return q;
+  }
+  // t of the closest hit (inf for none), or 0 / 1 for occluded.
+  void trace(const std::vector<Ray>& rays, bool any, size_t first, size_t last, std::vector<float>& out) const {
+    RTCIntersectContext ctx;
+    rtcInitIntersectContext(&ctx);
+    for (size_t i = first; i < last; ++i) {
+      if (any) {
+        RTCRay q = to_rtc(rays[i]);
+        rtcOccluded1(scene, &ctx, &q);
+        out[i] = q.tfar < 0.0f ? 1.0f : 0.0f;
+      } else {
+        RTCRayHit rh;
+        rh.ray = to_rtc(rays[i]);
+        rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+        rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+        rtcIntersect1(scene, &ctx, &rh);
+        out[i] = rh.hit.geomID == RTC_INVALID_GEOMETRY_ID ? kInfinity : rh.ray.tfar;
+      }
+    }
+  }
+};
+#endif
+
+void trace_ours(const Bvh& bvh, const std::vector<Ray>& rays, bool any, size_t first, size_t last, std::vector<float>& out) {
+  for (size_t i = first; i < last; ++i) {
+    if (any) {
+      out[i] = bvh.occluded(rays[i]) ? 1.0f : 0.0f;
+    } else {
+      Hit h;
+      out[i] = bvh.intersect(rays[i], h) ? h.t : kInfinity;
+    }
+  }
+}
+
+struct QueryResult {
+  std::string rays, kind;
+  int threads;
+  double mrays, embree_mrays;
+  double cpu_mrays, embree_cpu_mrays;  // per CPU-second (table only)
+  size_t disagree;
+};
+
+struct SceneResult {
+  std::string name;
+  size_t triangles;
+  double build_seconds, embree_build_seconds, bytes_per_triangle;
+  std::vector<QueryResult> queries;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string json_path;
+  int repeat = 3;
+  for (int i = 1; i < argc; ++i) {
+    std::string a = argv[i];
+    if (a == "--json" && i + 1 < argc) {
+      json_path = argv[++i];
+    } else if (a == "--repeat" && i + 1 < argc) {
+      repeat = std::max(1, std::atoi(argv[++i]));
+    } else {
+      std::fprintf(stderr, "usage: bench_bvh [--json FILE] [--repeat N]\n");
+      return 2;
+    }
+  }
+#ifdef RIS_HAVE_EMBREE
+  const bool have_embree = true;
+#else
+  const bool have_embree = false;
+  std::printf("Embree 3 was not found at configure time: only our BVH is measured.\n");
+#endif
+  const int max_threads = 2;
+  std::vector<SceneResult> results;
+  for (BenchScene (*make)() : {sphere_in_room, cornell_spheres}) {
+    BenchScene scene = make();
+    SceneResult res;
+    res.name = scene.name;
+    res.triangles = scene.tris.size();
+    SceneGeometry geo;
+    geo.triangles = scene.tris;
+    Bvh bvh;
+    res.build_seconds = kInfinity;
+    for (int k = 0; k < repeat; ++k) {
+      auto t0 = Clock::now();
+      bvh = Bvh(geo, max_threads);
+      res.build_seconds = std::min(res.build_seconds, seconds_since(t0));
+    }
+    res.bytes_per_triangle = double(bvh.triangle_bytes()) / bvh.triangle_count();
+    res.embree_build_seconds = 0.0;
+#ifdef RIS_HAVE_EMBREE
+    std::unique_ptr<Embree> embree;
+    res.embree_build_seconds = kInfinity;
+    for (int k = 0; k < repeat; ++k) {
+      embree = std::make_unique<Embree>(scene.tris);
+      res.embree_build_seconds = std::min(res.embree_build_seconds, embree->build_seconds);
+    }
+#endif
+    Pcg32 rng(hash_u64(res.triangles), 1);
+    std::vector<Hit> points = surface_points(scene, 512 * 512, rng);
+    std::vector<RaySet> sets = {{"primary", "closest", primary_rays(scene, 512)},
+                                {"incoherent", "closest", incoherent_rays(points, rng)},
+                                {"shadow", "any", shadow_rays(scene, points, rng)}};
+    for (const RaySet& set : sets) {
+      bool any = set.kind == "any";
+      size_t n = set.rays.size();
+      std::vector<float> ours(n), theirs(n, 0.0f);
+      for (int threads = 1; threads <= max_threads; ++threads) {
+        QueryResult q{set.name, set.kind, threads, 0.0, 0.0, 0.0, 0.0, 0};
+        Timing t_ours, t_embree;
+        for (int k = 0; k < repeat; ++k) {
+          timed_parallel(n, threads, t_ours, [&](size_t a, size_t b) { trace_ours(bvh, set.rays, any, a, b, ours); });
+#ifdef RIS_HAVE_EMBREE
+          timed_parallel(n, threads, t_embree, [&](size_t a, size_t b) { embree->trace(set.rays, any, a, b, theirs); });
+#endif
+        }
+        q.mrays = n / t_ours.wall * 1e-6;
+        q.cpu_mrays = n / t_ours.cpu * 1e-6;
+        q.embree_mrays = have_embree ? n / t_embree.wall * 1e-6 : 0.0;
+        q.embree_cpu_mrays = have_embree ? n / t_embree.cpu * 1e-6 : 0.0;
+        // Sanity: the two libraries should agree on nearly every ray (ties at edges aside).
+        for (size_t i = 0; have_embree && i < n; ++i) {
+          float a = ours[i], b = theirs[i];
+          bool same = (std::isinf(a) && std::isinf(b)) || std::abs(a - b) <= 1e-4f * std::max(1.0f, std::abs(b));
+          q.disagree += !same;
+        }
+        res.queries.push_back(q);
+      }
+    }
+    results.push_back(res);
+  }
+
+  // The table.
+  for (const SceneResult& r : results) {
+    std::printf("\n%s: %zu triangles, build %.3f s (Embree %.3f s, ratio %.2f), %.1f bytes/triangle\n", r.name.c_str(),
+                r.triangles, r.build_seconds, r.embree_build_seconds,
+                have_embree ? r.build_seconds / r.embree_build_seconds : 0.0, r.bytes_per_triangle);
+    std::printf("  %-11s %-8s %7s %10s %10s %7s | %10s %10s %7s | %8s\n", "rays", "kind", "threads", "Mrays/s", "Embree",
+                "ratio", "per CPU-s", "Embree", "ratio", "disagree");
+    for (const QueryResult& q : r.queries)
+      std::printf("  %-11s %-8s %7d %10.2f %10.2f %7.2f | %10.2f %10.2f %7.2f | %8zu\n", q.rays.c_str(), q.kind.c_str(),
+                  q.threads, q.mrays, q.embree_mrays, have_embree ? q.mrays / q.embree_mrays : 0.0, q.cpu_mrays,
+                  q.embree_cpu_mrays, have_embree ? q.cpu_mrays / q.embree_cpu_mrays : 0.0, q.disagree);
+    for (const QueryResult& q : r.queries)
+      if (q.threads == 2)
+        for (const QueryResult& p : r.queries)
+          if (p.threads == 1 && p.rays == q.rays)
+            std::printf("  2-thread scaling, %s: %.2fx\n", q.rays.c_str(), q.mrays / p.mrays);
+  }
+
+  if (!json_path.empty()) {
+    std::ofstream out(json_path + ".tmp");
+    out << "{\"embree\": " << (have_embree ? "true" : "false") << ", \"scenes\": [";
+    for (size_t s = 0; s < results.size(); ++s) {
+      const SceneResult& r = results[s];
+      out << (s ? ", " : "") << "{\"name\": \"" << r.name << "\", \"triangles\": " << r.triangles
+          << ", \"build_seconds\": " << r.build_seconds << ", \"embree_build_seconds\": " << r.embree_build_seconds
+          << ", \"bytes_per_triangle\": " << r.bytes_per_triangle << ", \"queries\": [";
+      for (size_t k = 0; k < r.queries.size(); ++k) {
+        const QueryResult& q = r.queries[k];
+        out << (k ? ", " : "") << "{\"rays\": \"" << q.rays << "\", \"kind\": \"" << q.kind << "\", \"threads\": " << q.threads
+            << ", \"mrays\": " << q.mrays << ", \"embree_mrays\": " << q.embree_mrays << "}";
+      }
+      out << "]}";
+    }
+    out << "]}\n";
+    out.close();
+    if (!out || std::rename((json_path + ".tmp").c_str(), json_path.c_str()) != 0) {
+      std::fprintf(stderr, "bench_bvh: cannot write %s\n", json_path.c_str());
+      return 1;
+    }
+  }
+  return 0;
+}
