@@ -99,6 +99,15 @@ TEST_CASE("nesting include depth and token length are bounded", "[unit]") {
   std::string minus = "#declare A = " + std::string(100000, '-') + "1;";
   CHECK(error_of(minus).message().find("nesting deeper than") != std::string::npos);
   check_error("#declare " + std::string(300, 'a') + " = 1;", "identifier longer than", 1, 10);
+  // Shared subexpressions and shared objects can grow exponentially: both are bounded.
+  std::string doubling = "#declare A = clock;\n";
+  for (int i = 0; i < 40; ++i) doubling += "#declare A = A + A;\n";
+  CHECK(error_of(doubling).message().find("expression too large") != std::string::npos);
+  std::string objects = "#declare O0 = sphere { 0, 1 }\n";
+  for (int i = 1; i < 40; ++i)
+    objects += "#declare O" + std::to_string(i) + " = union { object { O" + std::to_string(i - 1) + " } object { O" +
+               std::to_string(i - 1) + " } }\n";
+  CHECK(error_of(objects).message().find("more than 2^24 primitives") != std::string::npos);
   check_error("#declare A = " + std::string(300, '1') + ";", "number longer than", 1, 14);
 
   namespace fs = std::filesystem;

@@ -160,6 +160,8 @@ bool any_clock(const std::vector<ExprPtr>& args) {
 
 ExprPtr finish(Expr e) {
   e.uses_clock = e.kind == Expr::Kind::Clock || any_clock(e.args);
+  for (const auto& a : e.args) e.size = std::min<std::uint64_t>(e.size + a->size, kMaxExprSize + 1);
+  if (e.size > kMaxExprSize) fail(e, "expression too large (more than 2^20 terms once expanded)");
   if (!e.uses_clock && e.kind != Expr::Kind::Constant) {
     Value v = evaluate(e, 0.0);
     return make_constant(v, e.pos);

@@ -7,6 +7,7 @@
 #pragma once
 
 #include <array>
+#include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
@@ -47,7 +48,11 @@ struct Expr {
   int member = 0;            // Kind::Member: the component index
   std::vector<ExprPtr> args;
   bool uses_clock = false;
+  std::uint64_t size = 1;  // nodes counted as a tree (shared subtrees count each time), saturating
 };
+
+// The largest expression tree (a chain of #declare A = A + A; through clock grows it exponentially).
+inline constexpr std::uint64_t kMaxExprSize = 1u << 20;
 
 // Tree builders. Each folds to a constant when no argument depends on clock (throwing SceneError at
 // pos when that constant is not finite or an operation is invalid).

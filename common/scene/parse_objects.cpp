@@ -6,6 +6,21 @@
 
 namespace ris::sdl {
 
+namespace {
+std::uint64_t shape_count(const Node& n) {
+  std::uint64_t count = 0;
+  switch (n.kind) {
+    case Node::Kind::Union:
+    case Node::Kind::Reference:
+      for (const auto& c : n.children) count = std::min(count + c->shapes, kMaxShapes + 1);
+      return count;
+    case Node::Kind::Mesh: return n.faces.size();
+    case Node::Kind::Light: return 1 + (n.looks_like ? n.looks_like->shapes : 0);
+    default: return 2;  // a RectLight is two triangles; everything else one shape
+  }
+}
+}  // namespace
+
 bool Parser::at_object_start() {
   const Token& t = peek();
   if (t.kind != Token::Kind::Ident) return false;
@@ -325,6 +340,7 @@ NodePtr Parser::parse_light_source(const Token& kw) {
   if (l.area && glm::length(glm::cross(l.axis1, l.axis2)) == 0.0 && l.size1 > 1 && l.size2 > 1)
     fail(kw.pos, "area_light axes must not be parallel");
   n->light = std::make_shared<const LightSpec>(l);
+  n->shapes = shape_count(*n);
   return n;
 }
 
@@ -361,6 +377,7 @@ NodePtr Parser::parse_ris_light(const Token& kw) {
     if (c[i] < 0.0) fail(cpos, kw.text + ": negative emission");
   n->color = c;
   expect_punct(")", ("to close " + kw.text + "(").c_str());
+  n->shapes = shape_count(*n);
   return n;
 }
 
@@ -543,6 +560,8 @@ NodePtr Parser::parse_object() {
   }
   parse_modifiers(*n);
   take();
+  n->shapes = shape_count(*n);
+  if (n->shapes > kMaxShapes) fail(kw.pos, "this object expands to more than 2^24 primitives");
   return n;
 }
 

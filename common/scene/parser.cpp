@@ -476,6 +476,7 @@ void Parser::include_file(const Token& name) {
   for (const auto& p : candidates) {
     std::error_code ec;
     if (!fs::is_regular_file(p, ec)) continue;
+    if (fs::file_size(p, ec) > kMaxFileBytes) fail(name.pos, "include file " + p.string() + " is larger than 64 MiB");
     std::ifstream in(p, std::ios::binary);
     std::ostringstream text;
     text << in.rdbuf();
@@ -597,7 +598,10 @@ void Parser::parse_statement() {
     take();
     parse_global_settings();
   } else if (at_object_start()) {
+    SourcePos pos = peek().pos;
     out_.objects.push_back(parse_object());
+    total_shapes_ += out_.objects.back()->shapes;
+    if (total_shapes_ > kMaxShapes) fail(pos, "the scene expands to more than 2^24 primitives");
   } else if (t.kind == Token::Kind::Ident) {
     if (const char* why = unsupported_reason(t.text)) fail_here(why);
     if (const Symbol* s = lookup(t.text); s && s->kind == Symbol::Kind::Object)
@@ -628,6 +632,9 @@ ParsedScene parse_text(const std::string& text, const std::string& name, const P
 }
 
 ParsedScene parse_file(const std::string& path, const ParseOptions& options) {
+  std::error_code ec;
+  if (std::filesystem::file_size(path, ec) > kMaxFileBytes && !ec)
+    throw SceneError(path, 0, 0, "scene file is larger than 64 MiB");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw SceneError(path, 0, 0, "cannot open scene file");
   std::ostringstream text;

@@ -96,6 +96,7 @@ class Parser {
   std::vector<Frame> frames_;
   std::map<std::string, Symbol> globals_;
   int depth_ = 0;
+  std::uint64_t total_shapes_ = 0;
   bool ris_inc_ = false;
   Finish default_finish_;
   std::optional<Color5> default_pigment_;

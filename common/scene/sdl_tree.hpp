@@ -113,7 +113,11 @@ struct Node {
   std::optional<Texture> texture;
   std::optional<Interior> interior;
   bool no_shadow = false;
+  std::uint64_t shapes = 0;  // primitives this node expands to (saturating): bounds the flattening
 };
+
+// The most primitives a scene may expand to (object references can double it at each level).
+inline constexpr std::uint64_t kMaxShapes = 1u << 24;
 
 // camera { ... }: items kept in order with their expressions; built by build_camera at any time.
 struct CameraItem {
