@@ -6,14 +6,22 @@
 #include <atomic>
 #include <chrono>
 #include <csignal>
+#include <filesystem>
+#include <fstream>
 #include <cstdlib>
 #include <new>
 #include <random>
 #include <thread>
 
+#include "common/image_io.hpp"
+#include "common/json.hpp"
+#include "common/output.hpp"
 #include "common/render.hpp"
+#include "common/stats.hpp"
 
-// Counts every allocation of the test program (for "nothing allocates per sample").
+// Counts every allocation of the test program (for "nothing allocates per sample"). The replaced
+// operator new uses malloc, so the replaced delete frees with free (GCC cannot see they match).
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
 static std::atomic<uint64_t> g_allocations{0};
 void* operator new(std::size_t size) {
   ++g_allocations;
@@ -223,6 +231,25 @@ TEST_CASE("SIGINT finishes the tiles in flight and reports the true count", "[un
     }
   CHECK(total == r.samples);
   CHECK(film.mean_image().at(3, 5).b == 1.0f);
+
+  // What the chapter then writes: the partial image, and stats with the true counts; exit 130.
+  ris::RenderOptions opt;
+  opt.width = kW;
+  opt.height = kH;
+  opt.scene = "synthetic.pov";
+  std::string dir = std::string(RIS_TEST_OUTPUT_DIR) + "/render";
+  std::filesystem::create_directories(dir);
+  opt.outputs = {dir + "/partial.pfm", dir + "/partial.png"};
+  opt.stats = dir + "/partial.json";
+  ris::ChapterOutput out("ch99_test", opt);
+  CHECK(ris::write_outputs(out, film.mean_image(), r, nullptr) == 130);
+  ris::Image back = ris::read_image(opt.outputs[0]);
+  CHECK(back.pixels() == film.mean_image().pixels());
+  std::ifstream in(opt.stats);
+  std::string json((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  CHECK(json.find("\"interrupted\": true") != std::string::npos);
+  CHECK(json.find("\"spp\": " + std::to_string(r.spp) + ",") != std::string::npos);
+  CHECK(json.find("\"samples\": " + std::to_string(r.samples) + ",") != std::string::npos);
   ris::clear_interrupt();
   std::signal(SIGINT, SIG_DFL);
   CHECK_FALSE(ris::interrupt_requested());
@@ -254,4 +281,85 @@ TEST_CASE("nothing allocates per sample", "[unit]") {
   });
   CHECK(r.samples == uint64_t(16) * kW * kH);
   CHECK(changes <= r.passes);
+}
+
+TEST_CASE("JSON writer output", "[unit]") {
+  ris::JsonWriter j;
+  j.begin_object();
+  j.key("name").value("a \"quoted\"\\path\n\x01");
+  j.key("list").begin_array().value(1).value(0.1).value(-2.5e-300).value(uint64_t(18446744073709551615ull)).end_array();
+  j.key("empty").begin_object().end_object();
+  j.key("nan").value(std::nan(""));
+  j.key("inf").value(-INFINITY);
+  j.key("flag").value(false);
+  j.key("raw").raw("{\"x\": 1}");
+  j.end_object();
+  CHECK(j.str() ==
+        "{\n"
+        "  \"name\": \"a \\\"quoted\\\"\\\\path\\n\\u0001\",\n"
+        "  \"list\": [\n    1,\n    0.1,\n    -2.5e-300,\n    18446744073709551615\n  ],\n"
+        "  \"empty\": {},\n"
+        "  \"nan\": null,\n"
+        "  \"inf\": null,\n"
+        "  \"flag\": false,\n"
+        "  \"raw\": {\"x\": 1}\n"
+        "}\n");
+}
+
+TEST_CASE("stats JSON has every key of DESIGN.md", "[unit]") {
+  ris::RenderResult r;
+  r.spp = 4;
+  r.samples = 400;
+  r.rays = 2000000;
+  r.seconds = 0.5;
+  r.threads = 2;
+  r.convergence = {{1, 0.1, 0.5}, {2, 0.2, 0.25}};
+  ris::StatsInfo info;
+  info.program = "ch99_test";
+  info.scene = "scenes/x.pov";
+  info.width = 10;
+  info.height = 10;
+  info.effects = {"area_lights", "glossy"};
+  info.strategy = [](ris::JsonWriter& j) { j.key("heuristic").value("power"); };
+  std::string json = ris::stats_json(info, r);
+  for (const char* key : {"program", "scene", "width", "height", "spp", "seed", "threads", "seconds",
+                          "load_seconds", "build_seconds", "rays", "mrays_per_second", "samples_per_second",
+                          "mean", "nonfinite_samples", "effects", "strategy"})
+    CHECK(json.find("\"" + std::string(key) + "\": ") != std::string::npos);
+  CHECK(json.find("\"mrays_per_second\": 4,") != std::string::npos);
+  CHECK(json.find("\"samples_per_second\": 800,") != std::string::npos);
+  CHECK(json.find("\"heuristic\": \"power\"") != std::string::npos);
+  CHECK(json.find("\"error\"") == std::string::npos);
+  CHECK(json.find("\"convergence\"") == std::string::npos);
+  info.error = ris::ErrorMetrics{0.04, 0.2, 0.3, 0.1, 0};
+  json = ris::stats_json(info, r);
+  CHECK(json.find("\"rmse\": 0.2,") != std::string::npos);
+  CHECK(json.find("\"mae\": 0.1\n") != std::string::npos);
+  CHECK(json.find("\"spp\": 2,\n      \"seconds\": 0.2,\n      \"rmse\": 0.25") != std::string::npos);
+}
+
+TEST_CASE("outputs with a reference and failures give exit 1", "[unit]") {
+  std::string dir = std::string(RIS_TEST_OUTPUT_DIR) + "/render";
+  std::filesystem::create_directories(dir);
+  ris::Image image(4, 2, ris::Rgb(1.0f)), reference(4, 2, ris::Rgb(0.5f));
+  ris::RenderOptions opt;
+  opt.width = 4;
+  opt.height = 2;
+  opt.stats = dir + "/ref.json";
+  opt.outputs = {dir + "/ref.exr"};
+  ris::RenderResult r;
+  r.spp = 1;
+  ris::ChapterOutput out("ch99_test", opt);
+  CHECK(ris::write_outputs(out, image, r, &reference) == 0);
+  std::ifstream in(opt.stats);
+  std::string json((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  CHECK(json.find("\"rmse\": 0.5,") != std::string::npos);
+  CHECK(json.find("\"convergence\": []") != std::string::npos);
+  CHECK(ris::summary_line("ch99_test", image, r, nullptr) ==
+        "ch99_test: 4x2, 1 spp, 0.000 s, 0.00 Mrays/s, mean (1, 1, 1)");
+
+  opt.outputs = {dir + "/missing_dir/a.pfm"};
+  CHECK(ris::write_outputs(out, image, r, nullptr) == 1);
+  CHECK(ris::guarded_main("ch99_test", [] () -> int { throw std::runtime_error("boom"); }) == 1);
+  CHECK(ris::guarded_main("ch99_test", [] { return 130; }) == 130);
 }

@@ -1,0 +1,68 @@
+// output: the end of a chapter's main(): every --out image, the stats JSON, the error metrics
+// against --ref, and a one-line summary on stdout. A chapter's main.cpp reads
+//
+//   int main(int argc, char** argv) {
+//     return ris::guarded_main("ch03_area_lights", [&] {
+//       ris::RenderOptions opt;
+//       ris::Cli cli("ch03_area_lights", "...");
+//       cli.add_render_options(&opt);
+//       cli.parse(argc, argv);                                 // exit 2 on a bad command line
+//       ... load the scene (exit 2 on a bad scene) ...
+//       std::optional<ris::Image> ref = ris::load_reference_or_exit(cli.program(), opt);
+//       ris::install_interrupt_handler();
+//       ris::RenderSettings rs = ris::render_settings(opt);
+//       rs.reference = ref ? &*ref : nullptr;
+//       ris::Film film(opt.width, opt.height);
+//       ris::RenderResult r = ris::render(rs, film, sample_function);
+//       ris::ChapterOutput out("ch03_area_lights", opt);
+//       out.effects = ...; out.strategy = [&](ris::JsonWriter& j) { j.key("light_sampling").value(mode); };
+//       return ris::write_outputs(out, film.mean_image(), r, ref ? &*ref : nullptr);  // 0, 1 or 130
+//     });
+//   }
+#pragma once
+
+#include <functional>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "common/cli.hpp"
+#include "common/image.hpp"
+#include "common/json.hpp"
+#include "common/metrics.hpp"
+#include "common/render.hpp"
+
+namespace ris {
+
+struct ChapterOutput {
+  ChapterOutput(std::string program_name, const RenderOptions& render_options)
+      : program(std::move(program_name)), options(render_options) {}
+  std::string program;
+  const RenderOptions& options;
+  double load_seconds = 0, build_seconds = 0;
+  std::vector<std::string> effects;
+  std::function<void(JsonWriter&)> strategy;  // the members of the stats' "strategy" object
+};
+
+// Reads --ref (if given) and checks its size against --size. On a bad reference: the message
+// "PROGRAM: error: --ref FILE: ..." on stderr and exit 2, before anything is rendered.
+std::optional<Image> load_reference_or_exit(const std::string& program, const RenderOptions& options);
+
+// Writes every --out (by extension) and --stats, each to a temporary file renamed into place;
+// prints the summary line on stdout (and a warning on stderr when samples were not finite).
+// Returns the exit status: 1 when a file could not be written (each failure is reported as
+// "PROGRAM: error: ..."), else 130 for an interrupted render, else 0.
+int write_outputs(const ChapterOutput& out, const Image& image, const RenderResult& result,
+                  const Image* reference);
+
+// The one-line summary: "ch03_area_lights: 320x240, 16 spp, 1.23 s, 12.3 Mrays/s, mean (r, g, b)"
+// with ", rmse .. relmse .. mae .." when `error` is given and " (interrupted)" when it was.
+std::string summary_line(const std::string& program, const Image& image, const RenderResult& result,
+                         const ErrorMetrics* error);
+
+// Runs body() and returns its exit status; an exception escaping it is reported as
+// "PROGRAM: error: what" on stderr with exit status 1 (never a crash).
+int guarded_main(const std::string& program, const std::function<int()>& body);
+
+}  // namespace ris
