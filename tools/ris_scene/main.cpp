@@ -1,6 +1,7 @@
 // ris_scene: what the parser understood of a scene: counts per object kind, triangles, lights,
 // materials, the camera, the effects and the warnings. `--json` prints the same as one JSON object
-// with the keys objects, triangles, lights, camera, effects, warnings (and shapes, materials).
+// with the keys objects, triangles, lights, camera, effects, warnings (and shapes, materials: one
+// object per material with its physical parameters).
 // Exit 0 when the scene loads; 2 on a bad command line or a bad scene (the error on stderr).
 #include <cstdio>
 #include <iostream>
@@ -27,6 +28,17 @@ std::string vec(const ris::Vec3& v) {
   std::ostringstream o;
   o.precision(9);
   o << "[" << v.x << ", " << v.y << ", " << v.z << "]";
+  return o.str();
+}
+
+std::string material_json(const ris::Material& m) {
+  std::ostringstream o;
+  o.precision(9);
+  o << "{\"albedo\": " << vec(m.albedo) << ", \"phong_ks\": " << m.phong_ks << ", \"phong_n\": " << m.phong_n
+    << ", \"mirror\": " << vec(m.mirror) << ", \"mirror_fresnel\": " << (m.mirror_fresnel ? "true" : "false")
+    << ", \"dielectric\": " << (m.dielectric ? "true" : "false") << ", \"transmission\": " << vec(m.transmission)
+    << ", \"ior\": " << m.ior << ", \"emission\": " << vec(m.emission)
+    << ", \"one_sided\": " << (m.one_sided ? "true" : "false") << "}";
   return o.str();
 }
 
@@ -71,7 +83,9 @@ int main(int argc, char** argv) {
     o << "},\n  \"shapes\": {\"spheres\": " << s.spheres.size() << ", \"triangles\": " << s.triangles.size()
       << ", \"boxes\": " << s.boxes.size() << ", \"discs\": " << s.discs.size() << ", \"polygons\": "
       << s.polygons.size() << ", \"planes\": " << s.planes.size() << ", \"moving\": " << s.motions.size() << "},\n";
-    o << "  \"triangles\": " << s.triangles.size() << ",\n  \"materials\": " << s.materials.size() << ",\n";
+    o << "  \"triangles\": " << s.triangles.size() << ",\n  \"materials\": [";
+    for (size_t i = 0; i < s.materials.size(); ++i) o << (i ? ",\n    " : "\n    ") << material_json(s.materials[i]);
+    o << "\n  ],\n";
     o << "  \"lights\": {\"light_source\": " << s.pov_lights.size() << ", \"area_lights\": " << s.area_lights.size()
       << ", \"point_lights\": " << s.point_lights.size() << ", \"emissive_shapes\": " << s.emitters.size() << "},\n";
     o << "  \"camera\": {\"projection\": \"" << (ortho ? "orthographic" : "perspective") << "\", \"location\": "
