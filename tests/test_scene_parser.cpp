@@ -126,9 +126,16 @@ TEST_CASE("polygon closing rules", "[unit]") {
   s = load("polygon { 4, <0,0>, <1,0>, <1,1>, <0,1> }");
   REQUIRE(s.polygons[0].loops.size() == 1);
   CHECK(s.polygons[0].loops[0].size() == 4);
-  bool warned = false;
-  for (const auto& w : s.warnings) warned = warned || w.find("not closed") != std::string::npos;
-  CHECK(warned);
+  auto warned = [&](const char* what) {
+    for (const auto& w : s.warnings)
+      if (w.find(what) != std::string::npos) return true;
+    return false;
+  };
+  CHECK(warned("not closed"));
+  s = load("polygon { 5, <0, 0, 0>, <1, 0, 0>, <1, 1, 0.1>, <0, 1, 0>, <0, 0, 0> }");
+  CHECK(warned("not coplanar"));
+  s = load("polygon { 5, <0, 0, 0>, <1, 0, 0>, <1, 1, 0>, <0, 1, 0>, <0, 0, 0> scale 1e6 }");
+  CHECK_FALSE(warned("not coplanar"));
 }
 
 TEST_CASE("mesh and mesh2 with normals indices and textures", "[unit]") {

@@ -307,6 +307,14 @@ class Flattener {
       return;
     }
     poly.normal = f3(glm::normalize(nw));
+    // POV-Ray requires one plane; the test is relative to the polygon's own size.
+    double extent = 0.0, off_plane = 0.0;
+    for (const auto& loop : poly.loops)
+      for (const auto& q : loop) {
+        extent = std::max(extent, glm::length(DVec3(q) - DVec3(l[0])));
+        off_plane = std::max(off_plane, std::abs(glm::dot(DVec3(poly.normal), DVec3(q) - DVec3(l[0]))));
+      }
+    if (off_plane > 1e-5 * extent) warn(n, "polygon points are not coplanar: they are used as given");
     s_.polygons.push_back(std::move(poly));
   }
 
