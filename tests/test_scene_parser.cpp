@@ -344,6 +344,22 @@ TEST_CASE("materials map POV-Ray finishes to the physical model", "[unit]") {
   CHECK(s.effects.glossy);
   CHECK(s.effects.specular);
   CHECK(s.effects.emissive_surfaces);
+  // Declared pigments, finishes, interiors and copies of declared objects.
+  s = load(R"(
+    #declare P = pigment { rgbf <0.5, 0.5, 0.5, 0.5> }
+    #declare F = finish { diffuse 1 phong 0.2 }
+    #declare I = interior { ior 1.3 }
+    #declare O = sphere { 0, 1 pigment { P } finish { F phong_size 9 } interior { I } }
+    #declare Copy = O;
+    object { Copy }
+  )");
+  REQUIRE(s.spheres.size() == 1);
+  const Material& d = s.materials[s.spheres[0].material];
+  CHECK(d.albedo == Rgb(0.25f));  // 0.5 x diffuse 1 x (1 - filter 0.5)
+  CHECK(d.transmission == Rgb(0.25f));
+  CHECK(d.ior == 1.3f);
+  CHECK(d.phong_ks == 0.2f);
+  CHECK(d.phong_n == 9.0f);
   // #default finish applies to textures that give none.
   s = load("#default { finish { diffuse 1 } } sphere { 0, 1 pigment { rgb 0.5 } }");
   CHECK(s.materials[s.spheres[0].material].albedo == Rgb(0.5f));
