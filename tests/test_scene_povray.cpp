@@ -72,16 +72,10 @@ void check_against_povray(const std::string& name, const std::string& camera, co
   o.image_width = kW;
   o.image_height = kH;
   CameraDesc c = load_scene(pov.string(), o).camera;
-  double u, v;
-  if (c.projection == CameraDesc::Projection::Perspective) {
-    glm::dmat3 m{glm::dvec3(c.direction), glm::dvec3(c.right), glm::dvec3(c.up)};  // p - loc = a D + b R + c U
-    glm::dvec3 k = glm::inverse(m) * (glm::dvec3(marker) - glm::dvec3(c.location));
-    u = (k.y / k.x + 0.5) * kW, v = (0.5 - k.z / k.x) * kH;
-  } else {
-    glm::dmat3 m{glm::dvec3(c.direction), glm::dvec3(c.right), glm::dvec3(c.up)};
-    glm::dvec3 k = glm::inverse(m) * (glm::dvec3(marker) - glm::dvec3(c.location));
-    u = (k.y + 0.5) * kW, v = (0.5 - k.z) * kH;
-  }
+  glm::dmat3 m{glm::dvec3(c.direction), glm::dvec3(c.right), glm::dvec3(c.up)};  // p - loc = a D + b R + c U
+  glm::dvec3 k = glm::inverse(m) * (glm::dvec3(marker) - glm::dvec3(c.location));
+  bool ortho = c.projection == CameraDesc::Projection::Orthographic;  // parallel rays along D
+  double u = ((ortho ? k.y : k.y / k.x) + 0.5) * kW, v = (0.5 - (ortho ? k.z : k.z / k.x)) * kH;
   INFO(name << ": POV-Ray centroid (" << pu << ", " << pv << "), ours (" << u << ", " << v << ")");
   CHECK(std::abs(u - pu) < 0.5);
   CHECK(std::abs(v - pv) < 0.5);
