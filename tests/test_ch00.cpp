@@ -118,6 +118,9 @@ double stratified_exp_variance(int n) {
 
 }  // namespace
 
+// A tag [ex_NAME] names the exercise region (docs/exercises.md) whose stub alone makes the test
+// fail: `ctest -L ex_mis_weights` runs that exercise's tests. This first test has no such tag: it
+// fails when any ch00 region is stubbed.
 TEST_CASE("every ch00 estimator is unbiased within 4 standard errors",
           "[analytic][exercise][ch00]") {
   for (const Experiment& ex : make_experiments()) {
@@ -133,7 +136,8 @@ TEST_CASE("every ch00 estimator is unbiased within 4 standard errors",
   }
 }
 
-TEST_CASE("per-sample variances match their closed forms", "[analytic][exercise][ch00]") {
+TEST_CASE("per-sample variances match their closed forms",
+          "[analytic][exercise][ch00][ex_importance_sampling]") {
   int checked = 0;
   for (const Experiment& ex : make_experiments()) {
     for (const EstimatorCase& c : ex.estimators) {
@@ -151,7 +155,8 @@ TEST_CASE("per-sample variances match their closed forms", "[analytic][exercise]
   CHECK(*estimator(experiment(list, "quadratic"), "uniform").sigma2 == Approx(4.0 / 45));
 }
 
-TEST_CASE("importance sampling x squared with p equal 2x", "[analytic][exercise][ch00]") {
+TEST_CASE("importance sampling x squared with p equal 2x",
+          "[analytic][exercise][ch00][ex_importance_sampling]") {
   // f/p = x/2 with x ~ 2x: mean 1/3, variance E[x^2/4] - 1/9 = 1/8 - 1/9 = 1/72.
   Integrand<double> f = [](const double& x) { return x * x; };
   const Strategy<double> p = linear_ramp_pdf();
@@ -187,7 +192,7 @@ TEST_CASE("a poor pdf has the larger variance", "[analytic][ch00]") {
 }
 
 TEST_CASE("stratified variance of e to the x matches its closed form",
-          "[analytic][exercise][ch00]") {
+          "[analytic][exercise][ch00][ex_stratified_sampling-1]") {
   Integrand<double> f = [](const double& x) { return std::exp(x); };
   Pcg32 rng(21, 22);
   for (int n : {4, 16, 64, 256}) {
@@ -225,7 +230,7 @@ TEST_CASE("stratified error falls like n to the -1.5 and random like n to the -0
 }
 
 TEST_CASE("stratified error in 2D falls like n to the -1 and across an edge like n to the -0.75",
-          "[analytic][ch00]") {
+          "[analytic][exercise][ch00][ex_stratified_sampling-2]") {
   // Jittered strata in 2D: Var ~ n^-(1 + 2/d) = n^-2 for a smooth integrand; for an indicator only
   // the ~sqrt(n) cells on the edge vary, Var ~ n^-1.5 (Veach 1997, 2.5.3; Mitchell 1996).
   const auto list = make_experiments();
@@ -240,7 +245,8 @@ TEST_CASE("stratified error in 2D falls like n to the -1 and across an edge like
   CHECK(std::abs(e.mean + 0.75) < 5 * e.std_error);
 }
 
-TEST_CASE("chapter MIS weights agree with common mis and sum to one", "[unit][exercise][ch00]") {
+TEST_CASE("chapter MIS weights agree with common mis and sum to one",
+          "[unit][exercise][ch00][ex_mis_weights]") {
   Pcg32 rng(9, 9);
   std::vector<MisParams> rules = {{Heuristic::Balance},
                                   {Heuristic::Power, 2.0f},
@@ -276,7 +282,7 @@ TEST_CASE("chapter MIS weights agree with common mis and sum to one", "[unit][ex
 }
 
 TEST_CASE("MIS beats both strategies and balance is best in the one-sample model",
-          "[analytic][exercise][ch00]") {
+          "[analytic][exercise][ch00][ex_mis_weights][ex_mis_combination]") {
   const auto list = make_experiments();
   const Experiment& multi = experiment(list, "two_peaks");
   const Experiment& one = experiment(list, "two_peaks_one_sample");
@@ -309,7 +315,8 @@ TEST_CASE("MIS beats both strategies and balance is best in the one-sample model
   }
 }
 
-TEST_CASE("MIS variances match numerical quadrature", "[analytic][exercise][ch00]") {
+TEST_CASE("MIS variances match numerical quadrature",
+          "[analytic][exercise][ch00][ex_mis_weights][ex_mis_combination]") {
   // Per sample, with q_k = n_k p_k (multi-sample, one sample of each per unit: n_k = 1) or c_k p_k:
   //   multi-sample  2 sum_i [ integral w_i^2 f^2 / p_i - (integral w_i f)^2 ]   (two samples a
   //   unit) one-sample    integral sum_i w_i^2 f^2 / (c_i p_i) - I^2

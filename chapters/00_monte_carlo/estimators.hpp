@@ -33,12 +33,13 @@ struct Strategy {
 // An estimator of an integral from n samples: one realisation of F_n.
 using Estimator = std::function<double(Pcg32& rng, int n)>;
 
-// BEGIN EXERCISE importance_sampling
+// Exercise importance_sampling.
 // F_n = (1/n) sum_j f(X_j) / p(X_j) with X_j ~ p (Veach 1997, eq. 2.8). Uniform sampling is the
 // case p = 1 / |D|. A sample where p(X) = 0 (a warp's boundary, an event of probability zero) adds
 // nothing, as in pbrt: f/p would be 0/0 there.
 template <typename X>
 double importance_estimate(const Integrand<X>& f, const Strategy<X>& p, Pcg32& rng, int n) {
+  // BEGIN EXERCISE importance_sampling
   double sum = 0;
   for (int j = 0; j < n; ++j) {
     const X x = p.sample(rng);
@@ -46,25 +47,28 @@ double importance_estimate(const Integrand<X>& f, const Strategy<X>& p, Pcg32& r
     if (pdf > 0) sum += f(x) / pdf;
   }
   return sum / n;
+  // END EXERCISE
 }
-// END EXERCISE
 
-// BEGIN EXERCISE stratified_sampling
-// Jittered stratification of [a, b] into n cells of width h = (b - a)/n, one uniform sample per
-// cell: F_n = h sum_j f(a + (j + U_j) h). Each cell contributes its own unbiased estimate of its
-// part.
+// Exercise stratified_sampling, part 1: jittered stratification of [a, b] into n cells of width h =
+// (b - a)/n, one uniform sample per cell: F_n = h sum_j f(a + (j + U_j) h). Each cell contributes
+// its own unbiased estimate of its part.
 inline double stratified_estimate_1d(const Integrand<double>& f, double a, double b, Pcg32& rng,
                                      int n) {
+  // BEGIN EXERCISE stratified_sampling-1
   const double h = (b - a) / n;
   double sum = 0;
   for (int j = 0; j < n; ++j) sum += f(a + (j + rng.next_double()) * h);
   return sum * h;
+  // END EXERCISE
 }
 
-// The 2D analogue on the rectangle lo..hi: an nx x ny grid of cells with nx * ny = n as square as
-// possible (nx the largest divisor of n not above sqrt(n)), one jittered sample per cell.
+// Exercise stratified_sampling, part 2: the 2D analogue on the rectangle lo..hi: an nx x ny grid of
+// cells with nx * ny = n as square as possible (nx the largest divisor of n not above sqrt(n)), one
+// jittered sample per cell.
 inline double stratified_estimate_2d(const Integrand<glm::dvec2>& f, glm::dvec2 lo, glm::dvec2 hi,
                                      Pcg32& rng, int n) {
+  // BEGIN EXERCISE stratified_sampling-2
   int nx = static_cast<int>(std::sqrt(static_cast<double>(n)));
   while (nx > 1 && n % nx != 0) --nx;
   const int ny = n / nx;
@@ -77,7 +81,7 @@ inline double stratified_estimate_2d(const Integrand<glm::dvec2>& f, glm::dvec2 
     }
   }
   return sum * (cell.x * cell.y);
+  // END EXERCISE
 }
-// END EXERCISE
 
 }  // namespace ris::ch00

@@ -24,10 +24,11 @@
 
 namespace ris::ch00 {
 
-// BEGIN EXERCISE mis_weights
-// The weight of strategy i at one sample, from q[k] = n_k p_k(x) (or c_k p_k(x)) of every strategy.
-// Everything is computed on the ratios r_k = q_k / q_max in [0, 1], so q^beta never overflows.
+// Exercise mis_weights. The weight of strategy i at one sample, from q[k] = n_k p_k(x) (or c_k
+// p_k(x)) of every strategy. Everything is computed on the ratios r_k = q_k / q_max in [0, 1], so
+// q^beta never overflows.
 inline double mis_weight(const MisParams& rule, int i, std::span<const double> q) {
+  // BEGIN EXERCISE mis_weights
   double q_max = 0;
   for (double qk : q) q_max = std::max(q_max, qk);
   if (q[i] == 0) return 0;  // strategy i cannot produce this sample
@@ -51,15 +52,16 @@ inline double mis_weight(const MisParams& rule, int i, std::span<const double> q
       return 1 / sum;
   }
   return std::nan("");
+  // END EXERCISE
 }
-// END EXERCISE
 
-// BEGIN EXERCISE mis_combination
-// Multi-sample MIS (Veach 1997, eq. 9.3): counts[i] samples from strategy i, each weighted by
-// w_i(x) f(x) / (n_i p_i(x)), with the weights evaluated on q_k = n_k p_k(x).
+// Exercise mis_combination, part 1. Multi-sample MIS (Veach 1997, eq. 9.3): counts[i] samples from
+// strategy i, each weighted by w_i(x) f(x) / (n_i p_i(x)), with the weights evaluated on q_k = n_k
+// p_k(x).
 template <typename X>
 double mis_multi_sample_estimate(const Integrand<X>& f, std::span<const Strategy<X>> strategies,
                                  std::span<const int> counts, const MisParams& rule, Pcg32& rng) {
+  // BEGIN EXERCISE mis_combination-1
   std::vector<double> q(strategies.size());
   double sum = 0;
   for (size_t i = 0; i < strategies.size(); ++i) {
@@ -71,15 +73,18 @@ double mis_multi_sample_estimate(const Integrand<X>& f, std::span<const Strategy
     }
   }
   return sum;
+  // END EXERCISE
 }
 
-// One-sample MIS (Veach 1997, 9.2.4), n times: strategy i is chosen with probability c[i], and the
-// weights are evaluated on q_k = c_k p_k(x). With the balance heuristic this is sampling the
-// mixture sum_k c_k p_k, the optimal weighting in the one-sample model (Veach 1997, Theorem 9.5).
+// Exercise mis_combination, part 2. One-sample MIS (Veach 1997, 9.2.4), n times: strategy i is
+// chosen with probability c[i], and the weights are evaluated on q_k = c_k p_k(x). With the balance
+// heuristic this is sampling the mixture sum_k c_k p_k, the optimal weighting in the one-sample
+// model (Veach 1997, Theorem 9.5).
 template <typename X>
 double mis_one_sample_estimate(const Integrand<X>& f, std::span<const Strategy<X>> strategies,
                                std::span<const double> c, const MisParams& rule, Pcg32& rng,
                                int n) {
+  // BEGIN EXERCISE mis_combination-2
   std::vector<double> q(strategies.size());
   double sum = 0;
   for (int j = 0; j < n; ++j) {
@@ -92,7 +97,7 @@ double mis_one_sample_estimate(const Integrand<X>& f, std::span<const Strategy<X
     sum += mis_weight(rule, static_cast<int>(i), q) * f(x) / q[i];
   }
   return sum / n;
+  // END EXERCISE
 }
-// END EXERCISE
 
 }  // namespace ris::ch00
