@@ -59,6 +59,7 @@ TEST_CASE("unknown keywords and unsupported constructs are named", "[unit]") {
   check_error("RectLight(0, x, z, 1)", "#include \"ris.inc\"", 1, 1);
   check_error("#include \"textures.inc\"", "not found", 1, 10);
   check_error("global_settings { max_trace_level 1.5 }", "whole number", 1, 35);
+  CHECK_THROWS_WITH(load_scene(RIS_TEST_OUTPUT_DIR), Catch::Contains("not a readable scene file"));
 }
 
 TEST_CASE("syntax errors point at the offending token", "[unit]") {

@@ -18,6 +18,7 @@ bool near(const Vec3& a, const Vec3& b, float tol = 1e-6f) { return glm::length(
 
 TEST_CASE("every object kind lands in the model", "[unit]") {
   Scene s = load(R"(
+    #version 3.7;
     sphere { <1, 2, 3>, 0.5 }
     box { <1, 1, 1>, <0, -1, 0> }
     plane { <0, 2, 0>, 3 }

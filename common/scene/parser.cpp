@@ -374,6 +374,7 @@ bool Parser::parse_directive() {
   if (peek().kind != Token::Kind::Directive) return false;
   Token d = take();
   if (d.text == "version") {
+    version_seen_ = true;
     double v = parse_float("#version");
     if (v < 3.7) warn(d.pos, "#version below 3.7: POV-Ray switches to legacy gamma; ris reads it as 3.7");
     accept_punct(";");
@@ -619,6 +620,8 @@ ParsedScene Parser::run(std::shared_ptr<const SourceFile> file) {
   f.tokens = tokenize(file);
   frames_.push_back(std::move(f));
   while (peek().kind != Token::Kind::End) parse_statement();
+  if (!version_seen_)
+    warn(SourcePos{file, 1, 1}, "no #version: POV-Ray renders this file with legacy gamma (write #version 3.7;)");
   out_.default_finish = default_finish_;
   out_.default_pigment = default_pigment_;
   return std::move(out_);
@@ -633,6 +636,7 @@ ParsedScene parse_text(const std::string& text, const std::string& name, const P
 
 ParsedScene parse_file(const std::string& path, const ParseOptions& options) {
   std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) throw SceneError(path, 0, 0, "not a readable scene file");
   if (std::filesystem::file_size(path, ec) > kMaxFileBytes && !ec)
     throw SceneError(path, 0, 0, "scene file is larger than 64 MiB");
   std::ifstream in(path, std::ios::binary);

@@ -98,6 +98,7 @@ class Parser {
   int depth_ = 0;
   std::uint64_t total_shapes_ = 0;
   bool ris_inc_ = false;
+  bool version_seen_ = false;
   Finish default_finish_;
   std::optional<Color5> default_pigment_;
   ParsedScene out_;
