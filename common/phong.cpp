@@ -26,7 +26,7 @@ float phong_pdf_sa(const Vec3& wo, const Vec3& wi, float n) {
 }
 
 bool sample_phong(const Vec3& wo, float n, Vec2 u, PhongSample* s) {
-  // BEGIN EXERCISE phong_sample
+  // BEGIN EXERCISE ch04/phong_sample
   // Sample cos^n about the mirror direction r (Lafortune and Willems 1994, sec. 4), rotate the lobe
   // frame onto r, and discard what falls below the horizon (the lobe is not clipped to the surface).
   // f cos / pdf = (n + 2)/(n + 1) cos(theta_i): the cos^n of f and of the pdf cancel exactly.

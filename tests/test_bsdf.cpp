@@ -155,7 +155,7 @@ TEST_CASE("opaque surfaces shade the side of wo and ignore the shading normal's 
 
 // --- modified Phong --------------------------------------------------------------------------------
 
-TEST_CASE("modified Phong directional albedo and horizon loss match table A.9", "[analytic][exercise][ch04]") {
+TEST_CASE("modified Phong directional albedo and horizon loss match table A.9", "[analytic][exercise][ch04][ex_phong_sample]") {
   // analytic-oracles.md A.9: A(theta_o) / fraction of lobe samples above the horizon, Ks = 1.
   struct Row {
     float n;
@@ -357,7 +357,7 @@ TEST_CASE("mean weight is at most one when albedo plus Ks plus R is at most one"
 
 // --- the smooth dielectric -------------------------------------------------------------------------
 
-TEST_CASE("Fresnel at normal incidence and grazing", "[unit][exercise][ch10]") {
+TEST_CASE("Fresnel at normal incidence and grazing", "[unit][exercise][ch10][ex_fresnel]") {
   for (float eta : {1.5f, 1.33f, 2.4f}) {
     const double r0 = sqr((eta - 1.0) / (eta + 1.0));
     CHECK(fresnel_dielectric(1, eta) == Approx(r0).epsilon(1e-6));
