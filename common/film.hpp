@@ -72,7 +72,8 @@ class Film {
   Image mean_image() const;
   // Per pixel: the estimated variance of that mean, s^2 / n per channel.
   Image variance_of_mean_image() const;
-  // Per pixel: the splat sums times `scale` (light tracing: scale = 1 / light paths per pixel).
+  // Per pixel: the splat sums times `scale`. Light tracing that traces one light path per pixel
+  // sample uses scale = width * height / RenderResult::samples (1 / light paths per pixel).
   Image splat_image(double scale) const;
   bool has_splats() const { return splat_count_.load(std::memory_order_relaxed) > 0; }
 

@@ -33,6 +33,8 @@ namespace ris {
 // sample being computed. Counters are summed over threads into the RenderResult.
 struct ThreadContext {
   Sampler sampler;
+  // In [0, resolve_thread_count(settings.threads)): a chapter that needs per-thread scratch memory
+  // allocates one per thread before render() and indexes it with this.
   int thread_index = 0;
   uint64_t rays = 0;  // rays traced (closest hit and shadow): the chapter increments it
   ThreadContext(SamplerKind kind, uint32_t spp, uint64_t seed, int index)

@@ -164,29 +164,42 @@ TEST_CASE("convergence points are recorded after every pass", "[unit]") {
 }
 
 TEST_CASE("time budget stops within one tile's time", "[unit]") {
-  constexpr auto kSampleTime = std::chrono::microseconds(50);
+  // Every sample spins 50 us. The longest tile is measured (on a loaded machine it is longer than
+  // 16 pixels x pass size x 50 us), as the time from a thread's first sample in a tile to its last.
   ris::RenderSettings s = quiet_settings(16, 2);
   s.time_budget = 0.3;
   s.tile_size = 4;
+  using Seconds = std::chrono::duration<double>;
+  const auto t0 = std::chrono::steady_clock::now();
+  std::vector<int> current_tile(2, -1);
+  std::vector<double> tile_start(2, 0.0), longest(2, 0.0);
   uint64_t last_pass = 0, previous = 0;
   ris::Film film(16, 16);
   ris::RenderResult r = ris::render(
       s, film,
       [&](int px, int py, ris::ThreadContext& ctx) {
-        spin(kSampleTime);
+        spin(std::chrono::microseconds(50));
+        int t = ctx.thread_index, tile = (py / 4) * 4 + px / 4;
+        double now = Seconds(std::chrono::steady_clock::now() - t0).count();
+        if (tile != current_tile[t]) {
+          current_tile[t] = tile;
+          tile_start[t] = now;
+        }
+        longest[t] = std::max(longest[t], now - tile_start[t]);
         return pixel_sample(px, py, ctx);
       },
       [&](const ris::RenderResult& so_far, const ris::Film&) {
         last_pass = so_far.max_pixel_samples - previous;
         previous = so_far.max_pixel_samples;
+        current_tile.assign(2, -1);
       });
-  double tile_seconds = 16 * last_pass * std::chrono::duration<double>(kSampleTime).count();
-  INFO("seconds " << r.seconds << ", last pass " << last_pass << " spp, a tile " << tile_seconds << " s");
+  double tile_seconds = std::max(longest[0], longest[1]);
+  INFO("seconds " << r.seconds << ", last pass " << last_pass << " spp, longest tile " << tile_seconds << " s");
   CHECK(r.budget_spent);
   CHECK_FALSE(r.interrupted);
   CHECK(r.seconds >= s.time_budget);
-  CHECK(r.seconds <= s.time_budget + tile_seconds + 0.05);  // 50 ms for waking and joining threads
-  CHECK(r.spp > 4);
+  CHECK(r.seconds <= s.time_budget + tile_seconds + 0.02);  // 20 ms for waking and joining threads
+  CHECK(r.passes >= 2);  // the budget is far more than one pass
   CHECK(r.samples == film.samples());
   CHECK(r.max_pixel_samples - r.spp <= last_pass);
 
