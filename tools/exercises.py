@@ -274,9 +274,18 @@ def scan_source(path, text):
 
 
 def tracked_files(root):
-    """The files git tracks under root (paths with '/'), as the working tree has them."""
-    out = subprocess.run(["git", "-C", root, "ls-files", "-z"], check=True, capture_output=True)
-    return sorted(p for p in out.stdout.decode().split("\0") if p)
+    """The files git tracks under root (paths with '/'), as the working tree has them. Outside a
+    git checkout (a student copy is one) every file, less build*/, out/ and dot-directories."""
+    out = subprocess.run(["git", "-C", root, "ls-files", "-z"], capture_output=True)
+    if out.returncode == 0 and os.path.exists(os.path.join(root, ".git")):
+        return sorted(p for p in out.stdout.decode().split("\0") if p)
+    files = []
+    for base, dirs, names in os.walk(root):
+        rel = os.path.relpath(base, root).replace(os.sep, "/")
+        dirs[:] = sorted(d for d in dirs if not d.startswith(".") and not (
+            rel == "." and (d.startswith("build") or d == "out")))
+        files += [n if rel == "." else f"{rel}/{n}" for n in names]
+    return sorted(files)
 
 
 def is_exercise_source(path):
