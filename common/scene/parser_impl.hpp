@@ -1,5 +1,6 @@
-// parser_impl: the parser's state, shared by parser.cpp (statements, directives, expressions,
-// camera, global_settings) and parse_objects.cpp (objects, lights, textures). Internal header.
+// parser_impl: the parser's state, shared by parser.cpp (tokens, statements, directives, camera,
+// global_settings), parse_expr.cpp (expressions, colours), parse_objects.cpp (objects, lights) and
+// parse_texture.cpp (texture, pigment, finish, interior). Internal header.
 #pragma once
 
 #include <map>
@@ -50,7 +51,7 @@ class Parser {
     ~Depth() { --p.depth_; }
   };
 
-  // ---- expressions (parser.cpp)
+  // ---- expressions (parse_expr.cpp)
   ExprPtr parse_expr();          // + - * / unary, primaries, vectors, colours
   ExprPtr parse_full_expr();     // inside ( ): also relations, & | and ?:
   ExprPtr parse_color();         // a colour (5-vector) with POV's colour keywords
@@ -67,7 +68,7 @@ class Parser {
   bool parse_modifier(Node& n);  // false if the next token is not an object modifier
   void parse_modifiers(Node& n);  // up to the closing '}' (not consumed)
   bool parse_transform(Transforms& ops);
-  Texture parse_texture_body();
+  Texture parse_texture_body();  // parse_texture.cpp, with the three below
   Color5 parse_pigment_body();
   Finish parse_finish_body();
   Interior parse_interior_body();
@@ -105,5 +106,7 @@ class Parser {
 };
 
 bool is_object_keyword(const std::string& w);
+// Why a POV-Ray keyword outside the subset is refused ("CSG difference is ..."), or null.
+const char* unsupported_reason(const std::string& w);
 
 }  // namespace ris::sdl

@@ -1,0 +1,165 @@
+// parse_texture: texture, pigment (solid colours only), finish and interior bodies with POV-Ray's
+// defaults (manual 3.4.6; references/povray-semantics.md § 7), and #declare'd ones reused by name.
+#include "common/scene/parser_impl.hpp"
+
+namespace ris::sdl {
+
+Color5 Parser::parse_pigment_body() {
+  Depth guard(*this, peek().pos);
+  expect_punct("{", "after pigment");
+  Color5 c{};
+  if (peek().kind == Token::Kind::Ident) {
+    const std::string& w = peek().text;
+    static const char* const kPatterns[] = {"checker", "bozo", "gradient", "image_map", "marble", "wood",
+                                            "agate", "granite", "spotted", "hexagon", "brick", "radial",
+                                            "color_map", "colour_map", "pigment_map", "leopard", "onion"};
+    for (const char* p : kPatterns)
+      if (w == p) fail_here(std::string("pigment pattern '") + p + "' is outside the ris subset (solid colours only)");
+    if (const Symbol* s = lookup(w); s && s->kind == Symbol::Kind::Pigment) {
+      take();
+      c = s->pigment;
+      expect_punct("}", "to close pigment");
+      return c;
+    }
+  }
+  if (!peek().is_punct("}")) c = parse_color_value("a pigment colour");
+  expect_punct("}", "to close pigment (only a solid colour is supported)");
+  return c;
+}
+
+Finish Parser::parse_finish_body() {
+  Depth guard(*this, peek().pos);
+  expect_punct("{", "after finish");
+  Finish f = default_finish_;
+  if (peek().kind == Token::Kind::Ident)
+    if (const Symbol* s = lookup(peek().text); s && s->kind == Symbol::Kind::Finish) {
+      take();
+      f = s->finish;
+    }
+  bool diffuse_albedo = false;
+  for (;;) {
+    if (accept_punct("}")) break;
+    Token k = expect_ident("a finish item");
+    const std::string& w = k.text;
+    if (w == "ambient") {
+      parse_color_value("ambient");  // not physical: ignored (DESIGN.md)
+    } else if (w == "emission") {
+      f.emission = parse_color_value("emission");
+    } else if (w == "diffuse") {
+      diffuse_albedo = accept_ident("albedo");
+      f.diffuse = parse_float("diffuse");
+      if (accept_punct(",")) {
+        parse_float("back-side diffuse");
+        warn(k.pos, "the second (back-side) diffuse value is ignored");
+      }
+    } else if (w == "brilliance") {
+      f.brilliance = parse_float("brilliance");
+      if (f.brilliance != 1.0) warn(k.pos, "brilliance is not Lambertian: ignored (ris uses brilliance 1)");
+    } else if (w == "phong") {
+      accept_ident("albedo");  // the value is the energy-conserving lobe's Ks either way
+      f.phong = parse_float("phong");
+    } else if (w == "phong_size") {
+      f.phong_size = parse_float("phong_size");
+    } else if (w == "specular" || w == "roughness") {
+      if (w == "specular") accept_ident("albedo");
+      double v = parse_float(w.c_str());
+      if (w == "specular") f.specular = v;
+      warn(k.pos, w + " (Blinn highlight) ignored: use phong for a glossy lobe");
+    } else if (w == "metallic") {
+      if (peek().kind == Token::Kind::Number) parse_float("metallic");
+      f.metallic = true;
+      warn(k.pos, "metallic ignored");
+    } else if (w == "conserve_energy") {
+      f.conserve_energy = true;
+    } else if (w == "reflection") {
+      if (accept_punct("{")) {
+        f.reflection_max = parse_color_value("reflection");
+        f.reflection_min = f.reflection_max;
+        if (accept_punct(",")) {
+          f.reflection_min = f.reflection_max;
+          f.reflection_max = parse_color_value("reflection maximum");
+        } else if (peek().kind != Token::Kind::Ident && !peek().is_punct("}")) {
+          f.reflection_min = f.reflection_max;
+          f.reflection_max = parse_color_value("reflection maximum");
+        }
+        for (;;) {
+          if (accept_punct("}")) break;
+          Token r = expect_ident("a reflection item (fresnel, falloff, metallic, exponent)");
+          if (r.text == "fresnel") f.fresnel = parse_optional_bool();
+          else if (r.text == "falloff") f.reflection_falloff = parse_float("falloff");
+          else if (r.text == "metallic") {
+            if (peek().kind == Token::Kind::Number) parse_float("metallic");
+            warn(r.pos, "reflection metallic ignored");
+          } else if (r.text == "exponent") {
+            parse_float("exponent");
+            warn(r.pos, "reflection exponent ignored (not physical)");
+          } else {
+            fail(r.pos, "unknown reflection item " + describe(r));
+          }
+        }
+      } else {
+        f.reflection_max = parse_color_value("reflection");
+        f.reflection_min = f.reflection_max;
+      }
+    } else if (w == "crand" || w == "irid" || w == "subsurface") {
+      fail(k.pos, "finish item '" + w + "' is outside the ris subset");
+    } else {
+      fail(k.pos, "unknown finish item " + describe(k));
+    }
+  }
+  // POV-Ray 3.7 Parse_Finish: `diffuse albedo` multiplies diffuse by (brilliance + 1) / 2.
+  if (diffuse_albedo) f.diffuse *= (f.brilliance + 1.0) / 2.0;
+  return f;
+}
+
+Interior Parser::parse_interior_body() {
+  Depth guard(*this, peek().pos);
+  expect_punct("{", "after interior");
+  Interior in;
+  if (peek().kind == Token::Kind::Ident)
+    if (const Symbol* s = lookup(peek().text); s && s->kind == Symbol::Kind::Interior) {
+      take();
+      in = s->interior;
+    }
+  for (;;) {
+    if (accept_punct("}")) break;
+    Token k = expect_ident("an interior item");
+    if (k.text == "ior") {
+      SourcePos pos = peek().pos;
+      in.ior = parse_float("ior");
+      if (!(in.ior > 0.0)) fail(pos, "ior must be positive");
+    } else if (k.text == "dispersion" || k.text == "fade_distance" || k.text == "fade_power" || k.text == "caustics") {
+      parse_float(k.text.c_str());
+      warn(k.pos, "interior " + k.text + " ignored");
+    } else if (k.text == "fade_color" || k.text == "fade_colour") {
+      parse_color_value("fade_color");
+      warn(k.pos, "interior fade_color ignored");
+    } else {
+      fail(k.pos, "interior item " + describe(k) + " is outside the ris subset (ior)");
+    }
+  }
+  return in;
+}
+
+Texture Parser::parse_texture_body() {
+  Depth guard(*this, peek().pos);
+  expect_punct("{", "after texture");
+  Texture t;
+  if (peek().kind == Token::Kind::Ident)
+    if (const Symbol* s = lookup(peek().text)) {
+      if (s->kind != Symbol::Kind::Texture) fail_here("'" + peek().text + "' is not a texture");
+      take();
+      t = s->texture;
+    }
+  for (;;) {
+    if (accept_punct("}")) break;
+    Token k = expect_ident("pigment or finish in a texture");
+    if (k.text == "pigment") t.pigment = parse_pigment_body();
+    else if (k.text == "finish") t.finish = parse_finish_body();
+    else if (k.text == "normal") fail(k.pos, "normal { } (bump mapping) is outside the ris subset");
+    else fail(k.pos, "texture item " + describe(k) + " is outside the ris subset (pigment, finish)");
+  }
+  return t;
+}
+
+}  // namespace ris::sdl
