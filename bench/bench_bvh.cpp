@@ -158,6 +158,13 @@ double thread_cpu_seconds() {
   return double(ts.tv_sec) + 1e-9 * double(ts.tv_nsec);
 }
 
+// CPU time of the whole process (all threads, Embree's TBB workers included).
+double process_cpu_seconds() {
+  timespec ts;
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return double(ts.tv_sec) + 1e-9 * double(ts.tv_nsec);
+}
+
 struct Timing {
   double wall = kInfinity;  // the figure reported: wall-clock time of the tracing loop
   double cpu = kInfinity;   // CPU time summed over the threads (robust when the machine is busy)
@@ -265,6 +272,7 @@ struct SceneResult {
   std::string name;
   size_t triangles;
   double build_seconds, embree_build_seconds, bytes_per_triangle;
+  double build_cpu = kInfinity, embree_build_cpu = kInfinity;  // table only
   std::vector<QueryResult> queries;
 };
 
@@ -303,8 +311,10 @@ int main(int argc, char** argv) {
     res.build_seconds = kInfinity;
     for (int k = 0; k < repeat; ++k) {
       auto t0 = Clock::now();
+      double c0 = process_cpu_seconds();
       bvh = Bvh(geo, max_threads);
       res.build_seconds = std::min(res.build_seconds, seconds_since(t0));
+      res.build_cpu = std::min(res.build_cpu, process_cpu_seconds() - c0);
     }
     res.bytes_per_triangle = double(bvh.triangle_bytes()) / bvh.triangle_count();
     res.embree_build_seconds = 0.0;
@@ -312,7 +322,9 @@ int main(int argc, char** argv) {
     std::unique_ptr<Embree> embree;
     res.embree_build_seconds = kInfinity;
     for (int k = 0; k < repeat; ++k) {
+      double c0 = process_cpu_seconds();
       embree = std::make_unique<Embree>(scene.tris);
+      res.embree_build_cpu = std::min(res.embree_build_cpu, process_cpu_seconds() - c0);
       res.embree_build_seconds = std::min(res.embree_build_seconds, embree->build_seconds);
     }
 #endif
@@ -352,9 +364,10 @@ int main(int argc, char** argv) {
 
   // The table.
   for (const SceneResult& r : results) {
-    std::printf("\n%s: %zu triangles, build %.3f s (Embree %.3f s, ratio %.2f), %.1f bytes/triangle\n", r.name.c_str(),
-                r.triangles, r.build_seconds, r.embree_build_seconds,
-                have_embree ? r.build_seconds / r.embree_build_seconds : 0.0, r.bytes_per_triangle);
+    std::printf("\n%s: %zu triangles, %.1f bytes/triangle\n", r.name.c_str(), r.triangles, r.bytes_per_triangle);
+    std::printf("  build %.3f s (Embree %.3f s, ratio %.2f); CPU %.3f s (Embree %.3f s, ratio %.2f)\n", r.build_seconds,
+                r.embree_build_seconds, have_embree ? r.build_seconds / r.embree_build_seconds : 0.0, r.build_cpu,
+                r.embree_build_cpu, have_embree ? r.build_cpu / r.embree_build_cpu : 0.0);
     std::printf("  %-11s %-8s %7s %10s %10s %7s | %10s %10s %7s | %8s\n", "rays", "kind", "threads", "Mrays/s", "Embree",
                 "ratio", "per CPU-s", "Embree", "ratio", "disagree");
     for (const QueryResult& q : r.queries)

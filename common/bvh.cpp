@@ -6,29 +6,48 @@ namespace {
 
 constexpr int kStackSize = 64;  // the build keeps every tree shallower than this
 
-// The traversal loop (pbrt-v3 BVHAccel::Intersect): visit a node; if the ray meets its box (the
-// robust slab test of common/shapes/bounds.hpp), hand a leaf's range to leaf(first, count), or go
-// on to the child on the near side of the split axis and push the other. leaf may shrink tmax, and
-// returns true to stop (any hit).
+// The traversal loop. At an inner node both children's boxes are tested (the robust slab test of
+// common/shapes/bounds.hpp); the nearer one by entry distance is visited first and the other is
+// pushed with its entry distance, so that a pushed node is dropped without a second box test once a
+// closer hit has been found (the popped entry is compared with the current tmax, which is exactly
+// the test slab_test would repeat). leaf(first, count) may shrink tmax, and returns true to stop.
 template <typename LeafFn>
 void traverse(const std::vector<BvhNode>& nodes, const RaySlabs& slabs, const float& tmax, LeafFn&& leaf) {
-  if (nodes.empty()) return;
-  uint32_t stack[kStackSize];
+  struct Entry {
+    uint32_t node;
+    float t_enter;
+  };
+  float t_root;
+  if (nodes.empty() || !slab_test(nodes[0].lo, nodes[0].hi, slabs, tmax, t_root)) return;
+  Entry stack[kStackSize];
   int sp = 0;
   uint32_t index = 0;
   for (;;) {
     const BvhNode& node = nodes[index];
-    if (slab_test(node.lo, node.hi, slabs, tmax)) {
-      if (node.count == 0) {
-        bool far_first = slabs.neg[node.axis];
-        stack[sp++] = far_first ? index + 1 : node.offset;
-        index = far_first ? node.offset : index + 1;
+    if (node.count == 0) {
+      uint32_t near = index + 1, far = node.offset;
+      const BvhNode &a = nodes[near], &b = nodes[far];
+      float ta, tb;
+      bool hit_a = slab_test(a.lo, a.hi, slabs, tmax, ta);
+      bool hit_b = slab_test(b.lo, b.hi, slabs, tmax, tb);
+      if (hit_a && hit_b) {
+        if (tb < ta) std::swap(near, far), std::swap(ta, tb);
+        stack[sp++] = {far, tb};
+        index = near;
         continue;
       }
-      if (leaf(node.offset, node.count)) return;
+      if (hit_a || hit_b) {
+        index = hit_a ? near : far;
+        continue;
+      }
+    } else if (leaf(node.offset, node.count)) {
+      return;
     }
-    if (sp == 0) return;
-    index = stack[--sp];
+    do {
+      if (sp == 0) return;
+      --sp;
+    } while (stack[sp].t_enter > tmax);
+    index = stack[sp].node;
   }
 }
 

@@ -25,9 +25,12 @@ struct PrimRef {
   Aabb box() const { return {lo, hi}; }
 };
 
+// A bin: the box of its primitives and their number. Deliberately without initialisers, so that
+// only the bins a node uses get cleared.
 struct Bin {
-  Aabb box;
-  uint32_t count = 0;
+  Aabb box() const { return {lo, hi}; }
+  Vec3 lo, hi;
+  uint32_t count;
 };
 
 double half_area(const Aabb& b) {
@@ -75,6 +78,8 @@ class Builder {
       // The two halves on two threads, each into its own array, then appended with the second
       // child's inner-node offsets moved by where its array lands.
       std::vector<BvhNode> left, right;
+      left.reserve(mid - begin);  // a tree of n primitives has about n nodes (leaves of ~2)
+      right.reserve(end - mid);
       std::thread worker([&] { dl = build(begin, mid, lbox, lcbox, depth + 1, left); });
       dr = build(mid, end, rbox, rcbox, depth + 1, right);
       worker.join();
@@ -114,20 +119,24 @@ class Builder {
     uint32_t n = end - begin;
     double best_cost = kInfinity;
     int best_axis = -1, best_plane = -1;
+    // Small nodes use fewer bins: clearing and sweeping 3 x 16 bins would cost more than the node.
+    const int nb = static_cast<int>(std::clamp<uint32_t>(n, 4, kBins));
     Bin bins[3][kBins];
+    for (auto& axis_bins : bins)
+      for (int k = 0; k < nb; ++k) axis_bins[k] = Bin{Vec3(kInfinity), Vec3(-kInfinity), 0};
     float scale[3];
     for (int a = 0; a < 3; ++a) {
       float e = cbox.hi[a] - cbox.lo[a];
-      scale[a] = (e > 0.0f && std::isfinite(e)) ? kBins / e : 0.0f;
+      scale[a] = (e > 0.0f && std::isfinite(e)) ? nb / e : 0.0f;
     }
     for (uint32_t i = begin; i < end; ++i) {
       const PrimRef& p = refs_[i];
       Vec3 c = p.centroid();
       for (int a = 0; a < 3; ++a) {
         if (scale[a] == 0.0f) continue;
-        Bin& b = bins[a][bin_of(c[a], cbox.lo[a], scale[a])];
-        b.box.lo = glm::min(b.box.lo, p.lo);
-        b.box.hi = glm::max(b.box.hi, p.hi);
+        Bin& b = bins[a][bin_of(c[a], cbox.lo[a], scale[a], nb)];
+        b.lo = glm::min(b.lo, p.lo);
+        b.hi = glm::max(b.hi, p.hi);
         ++b.count;
       }
     }
@@ -138,15 +147,15 @@ class Builder {
       double right_cost[kBins];
       Aabb acc;
       uint32_t cnt = 0;
-      for (int k = kBins - 1; k > 0; --k) {
-        acc.extend(bins[a][k].box);
+      for (int k = nb - 1; k > 0; --k) {
+        acc.extend(bins[a][k].box());
         cnt += bins[a][k].count;
         right_cost[k] = cnt * half_area(acc);
       }
       acc = Aabb{};
       cnt = 0;
-      for (int k = 1; k < kBins; ++k) {
-        acc.extend(bins[a][k - 1].box);
+      for (int k = 1; k < nb; ++k) {
+        acc.extend(bins[a][k - 1].box());
         cnt += bins[a][k - 1].count;
         if (cnt == 0 || cnt == n) continue;
         double cost = kTraversalCost + (cnt * half_area(acc) + right_cost[k]) * inv_area;
@@ -158,19 +167,28 @@ class Builder {
 
     axis = best_axis;
     float lo = cbox.lo[axis], s = scale[axis];
-    auto it = std::partition(refs_.begin() + begin, refs_.begin() + end,
-                             [&](const PrimRef& p) { return bin_of(p.centroid(axis), lo, s) < best_plane; });
-    mid = static_cast<uint32_t>(it - refs_.begin());
+    // Partition in place (right-hand elements swapped to the end), gathering each side's centroid
+    // bounds on the way.
     lbox = lcbox = rbox = rcbox = Aabb{};
-    for (int k = 0; k < kBins; ++k) (k < best_plane ? lbox : rbox).extend(bins[axis][k].box);
-    for (uint32_t i = begin; i < mid; ++i) lcbox.extend(refs_[i].centroid());
-    for (uint32_t i = mid; i < end; ++i) rcbox.extend(refs_[i].centroid());
+    uint32_t i = begin, j = end;
+    while (i < j) {
+      Vec3 c = refs_[i].centroid();
+      if (bin_of(c[axis], lo, s, nb) < best_plane) {
+        lcbox.extend(c);
+        ++i;
+      } else {
+        rcbox.extend(c);
+        std::swap(refs_[i], refs_[--j]);
+      }
+    }
+    mid = i;
+    for (int k = 0; k < nb; ++k) (k < best_plane ? lbox : rbox).extend(bins[axis][k].box());
     return mid != begin && mid != end;
   }
 
-  static int bin_of(float c, float lo, float scale) {
+  static int bin_of(float c, float lo, float scale, int nb) {
     int b = static_cast<int>((c - lo) * scale);
-    return std::clamp(b, 0, kBins - 1);
+    return std::clamp(b, 0, nb - 1);
   }
 
   std::vector<PrimRef>& refs_;

@@ -54,7 +54,8 @@ struct RaySlabs {
 // plane of an axis the ray is parallel to, 0 * inf = NaN: the comparisons below are false for NaN, so
 // a NaN never replaces a bound and that axis simply does not restrict the interval (the ray counts as
 // inside the slab, a conservative answer).
-inline bool slab_test(const Vec3& lo, const Vec3& hi, const RaySlabs& r, float tmax) {
+// t_enter receives the entry distance (clamped to 0), for ordering and culling.
+inline bool slab_test(const Vec3& lo, const Vec3& hi, const RaySlabs& r, float tmax, float& t_enter) {
   constexpr float kFarScale = 1.0f + 2.0f * gamma_bound(3);  // Ize 2013
   float tn_x = ((r.neg[0] ? hi.x : lo.x) - r.origin.x) * r.inv_dir.x;
   float tf_x = ((r.neg[0] ? lo.x : hi.x) - r.origin.x) * r.inv_dir.x * kFarScale;
@@ -68,7 +69,13 @@ inline bool slab_test(const Vec3& lo, const Vec3& hi, const RaySlabs& r, float t
   t1 = tf_y < t1 ? tf_y : t1;
   t0 = tn_z > t0 ? tn_z : t0;
   t1 = tf_z < t1 ? tf_z : t1;
+  t_enter = t0;
   return t0 <= t1;
+}
+
+inline bool slab_test(const Vec3& lo, const Vec3& hi, const RaySlabs& r, float tmax) {
+  float t_enter;
+  return slab_test(lo, hi, r, tmax, t_enter);
 }
 
 }  // namespace ris
