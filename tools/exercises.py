@@ -416,8 +416,9 @@ def chapter_dir(root, chapter):
     return None
 
 
-def exercise_list(root, regions, tests):
-    """The Markdown list of exercises by chapter, for the student README."""
+def exercise_list(root, regions, tests, lines):
+    """The Markdown list of exercises by chapter, for the student README; lines: each region's
+    BEGIN line in the copy."""
     out = []
     for ch in sorted({r.chapter for r in regions}):
         mine = order_in_readme(root, [r for r in regions if r.chapter == ch])
@@ -425,17 +426,21 @@ def exercise_list(root, regions, tests):
         hints = f" (hints: [{d}/README.md]({d}/README.md))" if d else ""
         out.append(f"### {ch}{hints}\n")
         for k, r in enumerate(mine, 1):
-            names = "; ".join(f'"{t.name}"' for t in tests if t.covers(r))
-            out.append(f"{k}. `{r.name}` in `{r.path}` line {r.begin + 1}: "
+            by_file = {}
+            for t in tests:
+                if t.covers(r):
+                    by_file.setdefault(t.file, []).append(f'"{t.name}"')
+            names = "; ".join(f"{f}: " + ", ".join(n) for f, n in by_file.items())
+            out.append(f"{k}. `{r.name}` in `{r.path}` line {lines.get(r.name, r.begin + 1)}: "
                        f"`ctest -L ex_{r.exercise}`. Tests: {names}.")
         out.append("")
     return "\n".join(out)
 
 
-def student_readme(root, regions, tests):
+def student_readme(root, regions, tests, lines):
     template = read_text(root, "docs/exercises.md")
     student = template.split(INSTRUCTOR_MARK)[0].rstrip() + "\n"
-    listing = exercise_list(root, regions, tests)
+    listing = exercise_list(root, regions, tests, lines)
     if STUDENT_LIST_MARK in student:
         return student.replace(STUDENT_LIST_MARK, listing)
     return student + "\n## The exercises\n\n" + listing
@@ -487,6 +492,7 @@ def write_copy(root, out, files, regions, tests, stubbed=None):
         if stubbed is None or r.name in stubbed:
             by_file.setdefault(r.path, []).append(r)
     writer = CopyWriter(out)
+    lines = {}
     for path in files:
         src = os.path.join(root, path)
         if os.path.islink(src) or not os.path.isfile(src):
@@ -494,12 +500,17 @@ def write_copy(root, out, files, regions, tests, stubbed=None):
         mode = os.stat(src).st_mode & 0o777
         rel = "README.project.md" if path == "README.md" else path
         if path in by_file:
-            writer.write(rel, strip_text(read_text(root, path), by_file[path]), mode)
+            text = strip_text(read_text(root, path), by_file[path])
+            for k, line in enumerate(text.split("\n"), 1):
+                m = BEGIN_RE.match(line)
+                if m:
+                    lines[m.group(3)] = k
+            writer.write(rel, text, mode)
         else:
             with open(src, "rb") as f:
                 writer.write(rel, f.read(), mode)
     if os.path.isfile(os.path.join(root, "docs/exercises.md")):
-        writer.write("README.md", student_readme(root, regions, tests))
+        writer.write("README.md", student_readme(root, regions, tests, lines))
     writer.finish()
     return writer.changed
 
@@ -791,8 +802,8 @@ def self_test():
             expect(os.stat(os.path.join(out, "run.sh")).st_mode & 0o111, "executable bit kept")
             expect("not done" in read_text(out, "chapters/01_x/table.hpp"), "stubs written")
             expect(write_copy(root, out, files, s.regions, t) == 0, "second write changes nothing")
-            expect(write_copy(root, out, files, s.regions, t, stubbed={"twice-1"}) == 1,
-                   "one region stubbed: one file")
+            expect(write_copy(root, out, files, s.regions, t, stubbed={"twice-1"}) == 2,
+                   "one region stubbed: its file, and the README's line numbers")
             expect(read_text(out, "chapters/01_x/table.hpp").count("not done") == 1, "only it")
             files.remove("run.sh")
             write_copy(root, out, files, s.regions, t)
