@@ -178,7 +178,17 @@ RenderResult render(const RenderSettings& s, Film& film, const SampleFunction& s
     };
 
     std::vector<std::thread> pool;
-    for (ThreadContext& ctx : contexts) pool.emplace_back(worker, std::ref(ctx));
+    for (ThreadContext& ctx : contexts) {
+      try {
+        pool.emplace_back(worker, std::ref(ctx));
+      } catch (...) {  // no thread could be started: stop the others, then report
+        std::lock_guard lock(mutex);
+        if (!error) error = std::current_exception();
+        stop = true;
+        running -= static_cast<int>(contexts.size() - pool.size());
+        break;
+      }
+    }
     {
       std::unique_lock lock(mutex);
       while (running > 0) {
@@ -193,7 +203,7 @@ RenderResult render(const RenderSettings& s, Film& film, const SampleFunction& s
       bar.finish();
       std::rethrow_exception(error);
     }
-    ++result.passes;
+    if (tiles_done > 0) ++result.passes;
     first += n;
 
     Clock::time_point pause_start = Clock::now();
