@@ -4,9 +4,8 @@
 // tests/*.cpp tagged [exercise][chNN][ex_name]. This is a second, independent reading of the
 // convention; tools/exercises.py (the stripper) checks the same in Python, and its self-test and
 // lint run here too.
-#include <catch2/catch.hpp>
-
 #include <algorithm>
+#include <catch2/catch.hpp>
 #include <cctype>
 #include <cstdlib>
 #include <filesystem>
@@ -280,17 +279,17 @@ TEST_CASE("the scope scanner tells function bodies from namespaces classes and l
           "[unit][exercise_markers]") {
   bool unbalanced = false;
   const std::string text =
-      "namespace a {\n"                         // line 1
-      "struct S {\n"                            // 2
-      "  int f() const {\n"                     // 3
-      "    const char* s = \"{\"; char c = '}';\n"  // 4
+      "namespace a {\n"                              // line 1
+      "struct S {\n"                                 // 2
+      "  int f() const {\n"                          // 3
+      "    const char* s = \"{\"; char c = '}';\n"   // 4
       "    auto r = R\"x( } )x\"; int n = 1'000;\n"  // 5
-      "    /* { */ return n;\n"                 // 6
-      "  }\n"                                   // 7
-      "};\n"                                    // 8
-      "const int k[] = {1, 2};\n"               // 9
-      "#define OPEN {\n"                        // 10
-      "}\n";                                    // 11
+      "    /* { */ return n;\n"                      // 6
+      "  }\n"                                        // 7
+      "};\n"                                         // 8
+      "const int k[] = {1, 2};\n"                    // 9
+      "#define OPEN {\n"                             // 10
+      "}\n";                                         // 11
   const auto s = scopes_per_line(text, &unbalanced);
   CHECK(!unbalanced);
   CHECK(s[1] == std::vector<Scope>{Scope::Namespace});
@@ -305,7 +304,8 @@ TEST_CASE("the scope scanner tells function bodies from namespaces classes and l
 
 TEST_CASE("the exercise stripper passes its self-test and its lint of this tree",
           "[unit][exercise_markers]") {
-  const std::string tool = std::string("/usr/bin/python3 ") + RIS_SOURCE_DIR + "/tools/exercises.py";
+  const std::string tool =
+      std::string("/usr/bin/python3 ") + RIS_SOURCE_DIR + "/tools/exercises.py";
   const std::string log = std::string(RIS_TEST_OUTPUT_DIR) + "/exercises_";
   CHECK(std::system((tool + " --self-test > " + log + "self_test.txt 2>&1").c_str()) == 0);
   INFO("see " << log << "lint.txt");

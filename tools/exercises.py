@@ -26,8 +26,8 @@ THE CONVENTION (docs/exercises.md says the same for students and instructors)
   - Tests: every region is covered by at least one TEST_CASE in tests/*.cpp tagged [exercise], its
     chapter [chNN], and [ex_<name>] (or [ex_<exercise>] for all parts of a split exercise, which
     says the test fails when ANY part is stubbed). Catch tags become CTest labels, so
-    `ctest -L ex_mis_weights` runs exactly the tests of that exercise. [ex_...] on a test claims that
-    stubbing that region ALONE makes the test fail; `--check-each` verifies the claim.
+    `ctest -L ex_mis_weights` runs exactly the tests of that exercise. [ex_...] on a test claims
+    that stubbing that region ALONE makes the test fail; `--check-each` verifies the claim.
 
 THE STUDENT COPY (`--out DIR`, default out/exercises)
 
@@ -94,7 +94,8 @@ class Region:
         return f"{self.path}:{self.begin + 1}"
 
     def stub(self):
-        return f'{self.indent}throw std::logic_error("exercise {self.chapter} {self.name}: not done");'
+        message = f"exercise {self.chapter} {self.name}: not done"
+        return f'{self.indent}throw std::logic_error("{message}");'
 
 
 @dataclass
@@ -269,7 +270,8 @@ def scan_source(path, text):
         scan.regions.append(open_region)
         open_region = None
     if open_region:
-        scan.errors.append(f"{open_region.where()}: region '{open_region.name}' has no END EXERCISE")
+        scan.errors.append(f"{open_region.where()}: region '{open_region.name}' has no "
+                           f"END EXERCISE")
     return scan
 
 
@@ -324,6 +326,19 @@ def scan_tests(root, files):
     return tests
 
 
+def readme_errors(root, regions):
+    """Each chapter README names its exercises (the hints, in the order to do them)."""
+    errors = []
+    for r in regions:
+        d = chapter_dir(root, r.chapter)
+        readme = os.path.join(root, d, "README.md") if d else None
+        if readme and os.path.isfile(readme) and \
+                r.exercise not in read_text(root, f"{d}/README.md"):
+            errors.append(f"{d}/README.md does not list exercise '{r.exercise}' ({r.where()}) "
+                          f"with its hints")
+    return sorted(set(errors))
+
+
 def chapters_in_tree(files):
     return sorted({chapter_of_path(p) for p in files
                    if chapter_of_path(p) and p.endswith("/main.cpp")})
@@ -341,8 +356,8 @@ def coverage_errors(regions, tests, chapters):
                 errors.append(f"{t.file}: TEST_CASE \"{t.name}\" is tagged for region '{r.name}' "
                               f"but lacks [exercise] or [{r.chapter}]")
         if not good:
-            errors.append(f"{r.where()}: region '{r.name}' has no test: tag one TEST_CASE in tests/ "
-                          f"with [exercise][{r.chapter}][ex_{r.name}]")
+            errors.append(f"{r.where()}: region '{r.name}' has no test: tag one TEST_CASE in "
+                          f"tests/ with [exercise][{r.chapter}][ex_{r.name}]")
     names = {r.name for r in regions} | {r.exercise for r in regions}
     for t in tests:
         for tag in t.tags:
@@ -566,10 +581,17 @@ def label_regex(labels):
     return "^(" + "|".join(sorted(labels)) + ")$"
 
 
+STUB_MESSAGE_RE = re.compile(r"exercise ch\d\d (" + NAME + r"): not done")
+
+
 def result_word(status, output, region=None):
+    """How a test ended: 'fails (its stub)' when its output shows the region's own stub message,
+    'fails (stub X)' when another region's stub stopped it first, plain 'fails' otherwise."""
     if status == "fail":
-        hit = "not done" in output and (region is None or f" {region.name}: not done" in output)
-        return "fails (stub)" if hit else "fails"
+        stubs = sorted(set(STUB_MESSAGE_RE.findall(output)))
+        if region is not None and region.name in stubs:
+            return "fails (its stub)"
+        return f"fails (stub {', '.join(stubs)})" if stubs else "fails"
     return {"run": "PASSES", "notrun": "NOT RUN"}.get(status, str(status).upper())
 
 
@@ -605,7 +627,7 @@ def check_all_stubbed(args, root, files, regions, tests, log):
     claimed = {t.ctest_name for t in tests if any(t.covers(r) for r in regions)}
     others = [n for n in exercise_tests if n not in claimed]
     if others:
-        print("\n[exercise] tests that name no region ([ex_...] tag), which must fail all the same:")
+        print("\n[exercise] tests that name no region (no [ex_...] tag); they must fail too:")
         for n in others:
             status, output = results.get(n, ("missing", ""))
             print(f"  {result_word(status, output)}: {n}")
@@ -613,10 +635,12 @@ def check_all_stubbed(args, root, files, regions, tests, log):
                 failures.append(f"{n}: {result_word(status, output)} in the copy")
     static = {t.ctest_name for t in tests if "exercise" in t.tags}
     for n in sorted(static ^ set(exercise_tests)):
-        failures.append(f"{n}: {'registered by CTest but not found by the scan' if n in registered else 'found in tests/ but not registered by CTest'}")
-    t_total = time.time() - t0
-    print(f"\n{len(exercise_tests)} [exercise] tests, {sum(1 for n in exercise_tests if results.get(n, ('',))[0] == 'fail')} "
-          f"fail in the copy; write + build {t_build:.0f} s, total {t_total:.0f} s (log: {log})")
+        why = "registered by CTest but not found in tests/" if n in registered else \
+            "found in tests/ but not registered by CTest"
+        failures.append(f"{n}: {why}")
+    failing = sum(1 for n in exercise_tests if results.get(n, ("",))[0] == "fail")
+    print(f"\n{len(exercise_tests)} [exercise] tests, {failing} fail in the copy; write + build "
+          f"{t_build:.0f} s, total {time.time() - t0:.0f} s (log: {log})")
     return failures
 
 
@@ -729,8 +753,8 @@ def self_test():
     expect([(r.name, r.chapter) for r in scan.regions] ==
            [("table_size", "ch01"), ("twice-1", "ch01"), ("twice-2", "ch01")], "three regions")
     stripped = strip_text(SELF_TEST_SOURCE, scan.regions)
-    expect('    // Count the rows.\n    throw std::logic_error("exercise ch01 table_size: not done");'
-           '\n    // END EXERCISE' in stripped, "leading comment kept, stub at the marker's indent")
+    expect('    // Count the rows.\n    throw std::logic_error("exercise ch01 table_size: not '
+           'done");\n    // END EXERCISE' in stripped, "leading comment kept, stub at the indent")
     expect("rows.size()" not in stripped and "x + x" not in stripped and "k *= 2" not in stripped,
            "solution lines removed")
     expect(stripped.count("// BEGIN EXERCISE") == 3 and stripped.count("// END EXERCISE") == 3,
@@ -776,7 +800,8 @@ def self_test():
             root, out = os.path.join(tmp, "repo"), os.path.join(tmp, "copy")
             sources = {"README.md": "project\n", "chapters/01_x/main.cpp": "int main() {}\n",
                        "chapters/01_x/table.hpp": SELF_TEST_SOURCE, "run.sh": "#!/bin/sh\n",
-                       "docs/exercises.md": f"# Student\n{STUDENT_LIST_MARK}\n{INSTRUCTOR_MARK}\nx\n",
+                       "docs/exercises.md":
+                           f"# Student\n{STUDENT_LIST_MARK}\n{INSTRUCTOR_MARK}\nx\n",
                        "tests/test_x.cpp": 'TEST_CASE("size", "[exercise][ch01][ex_table_size]")'
                                            '\nTEST_CASE("t", "[exercise][ch01][ex_twice]")\n'}
             for rel, text in sources.items():
@@ -793,6 +818,12 @@ def self_test():
             t = scan_tests(root, files)
             expect(s.errors == [] and coverage_errors(s.regions, t, chapters_in_tree(files)) == [],
                    "the synthetic tree is valid")
+            expect(readme_errors(root, s.regions) == [], "no chapter README: nothing to list")
+            with open(os.path.join(root, "chapters/01_x/README.md"), "w", encoding="utf-8") as f:
+                f.write("1. `table_size`: count the rows.\n")
+            errors = readme_errors(root, s.regions)
+            expect(any("does not list exercise 'twice'" in e for e in errors),
+                   "a chapter README that leaves an exercise out")
             expect(write_copy(root, out, files, s.regions, t) == len(sources) + 1, "first write")
             readme = read_text(out, "README.md")
             expect(readme.startswith("# Student") and "`ctest -L ex_twice`" in readme
@@ -843,6 +874,7 @@ def main(argv=None):
     scan = scan_tree(root, files)
     tests = scan_tests(root, files)
     coverage = coverage_errors(scan.regions, tests, chapters_in_tree(files))
+    coverage += readme_errors(root, scan.regions)
     for e in scan.errors + coverage:
         print(f"error: {e}", file=sys.stderr)
     if scan.errors:
