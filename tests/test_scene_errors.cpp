@@ -175,3 +175,19 @@ TEST_CASE("ris_scene exits 2 on a bad scene and prints the error", "[unit]") {
   CHECK(msg.str().find(bad.string() + ":2:1: error: CSG merge") != std::string::npos);
   CHECK(fs::file_size(out) == 0);
 }
+
+TEST_CASE("the fuzz seed corpus loads or fails cleanly", "[unit]") {
+  namespace fs = std::filesystem;
+  int files = 0, failed = 0;
+  for (const auto& entry : fs::directory_iterator(fs::path(RIS_SOURCE_DIR) / "tests" / "fuzz" / "corpus")) {
+    ++files;
+    try {
+      load_scene(entry.path().string());
+    } catch (const SceneError& e) {
+      ++failed;
+      CHECK(format_scene_error(e).find(": error: ") != std::string::npos);
+    }
+  }
+  CHECK(files >= 6);
+  CHECK(failed == 1);  // bad.pov, on purpose
+}
