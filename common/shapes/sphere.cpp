@@ -1,5 +1,6 @@
 #include "common/shapes/sphere.hpp"
 
+#include "common/sampling.hpp"
 #include "common/shapes/offset.hpp"
 
 namespace ris {
@@ -50,10 +51,8 @@ bool Sphere::intersect(const Ray& ray, float tmax, Hit& hit) const {
 }
 
 ShapeSample Sphere::sample_area(Vec2 u) const {
-  float z = 1.0f - 2.0f * u.x;
-  float s = safe_sqrt(1.0f - z * z), phi = 2.0f * kPi * u.y;
   ShapeSample out;
-  out.n = Vec3(s * std::cos(phi), s * std::sin(phi), z);
+  out.n = sample_uniform_sphere(u);
   out.p = center + radius * out.n;
   out.pdf = 1.0f / area();
   return out;
@@ -63,35 +62,29 @@ ShapeSample Sphere::sample_solid_angle(const Vec3& ref, Vec2 u) const {
   Vec3 to_c = center - ref;
   float dc2 = glm::dot(to_c, to_c);
   if (dc2 <= radius * radius) {
-    // Inside: area sampling, pdf_sa = pdf_area r^2 / |cos theta_light|.
+    // Inside: area sampling, converted to solid angle.
     ShapeSample s = sample_area(u);
     Vec3 w = s.p - ref;
     float d2 = glm::dot(w, w);
-    float cos_l = std::abs(glm::dot(s.n, w)) / std::sqrt(d2);
-    s.pdf = (d2 > 0.0f && cos_l > 0.0f) ? s.pdf * d2 / cos_l : 0.0f;
+    s.pdf = d2 > 0.0f ? area_to_solid_angle(s.pdf, d2, std::abs(glm::dot(s.n, w)) / std::sqrt(d2)) : 0.0f;
     return s;
   }
-  // The cone: cos theta uniform in [cos theta_max, 1] (pbrt-v4 Sphere::Sample).
+  // A direction uniform in the cone (common/sampling: 1 - cos theta_max without cancellation, so
+  // tiny cones need no Taylor branch), then the point of the sphere seen along it, by its angle
+  // alpha at the centre (pbrt-v4 Sphere::Sample).
   float sin2_max = radius * radius / dc2;
-  float sin_max = std::sqrt(sin2_max);
-  float cos_max = safe_sqrt(1.0f - sin2_max);
-  float one_minus_cos_max = 1.0f - cos_max;
-  float cos_t = (cos_max - 1.0f) * u.x + 1.0f;
-  float sin2_t = 1.0f - cos_t * cos_t;
-  if (sin2_max < 0.00068523f) {  // below sin^2(1.5 deg): 1 - cos by its Taylor series
-    sin2_t = sin2_max * u.x;
-    cos_t = std::sqrt(1.0f - sin2_t);
-    one_minus_cos_max = sin2_max / 2.0f;
-  }
-  // The point of the sphere seen in that direction, by its angle alpha at the centre.
-  float cos_a = sin2_t / sin_max + cos_t * safe_sqrt(1.0f - sin2_t / sin2_max);
+  float one_minus_cos_max = one_minus_cos_from_sin2(sin2_max);
+  Vec3 w = sample_uniform_cone(u, one_minus_cos_max);
+  float sin2_t = w.x * w.x + w.y * w.y, cos_t = w.z;
+  float cos_a = sin2_t / std::sqrt(sin2_max) + cos_t * safe_sqrt(1.0f - sin2_t / sin2_max);
   float sin_a = safe_sqrt(1.0f - cos_a * cos_a);
-  float phi = 2.0f * kPi * u.y;
+  float sin_t = std::sqrt(sin2_t);
+  Vec2 dir = sin_t > 0.0f ? Vec2(w.x, w.y) / sin_t : Vec2(1.0f, 0.0f);
   Frame frame(glm::normalize(to_c));
   ShapeSample s;
-  s.n = -frame.to_world(Vec3(sin_a * std::cos(phi), sin_a * std::sin(phi), cos_a));
+  s.n = -frame.to_world(Vec3(sin_a * dir.x, sin_a * dir.y, cos_a));
   s.p = center + radius * s.n;
-  s.pdf = 1.0f / (2.0f * kPi * one_minus_cos_max);
+  s.pdf = pdf_sa_uniform_cone(one_minus_cos_max);
   return s;
 }
 
@@ -102,12 +95,9 @@ float Sphere::pdf_sa(const Vec3& ref, const Vec3& wi) const {
     Ray r{ref, wi, kInfinity, 0.0f};
     Hit h;
     if (!intersect(r, kInfinity, h)) return 0.0f;
-    float cos_l = std::abs(glm::dot(h.ng, wi));
-    return cos_l > 0.0f ? h.t * h.t / (area() * cos_l) : 0.0f;
+    return area_to_solid_angle(1.0f / area(), h.t * h.t, std::abs(glm::dot(h.ng, wi)));
   }
-  float sin2_max = radius * radius / dc2;
-  float one_minus_cos_max = sin2_max < 0.00068523f ? sin2_max / 2.0f : 1.0f - safe_sqrt(1.0f - sin2_max);
-  return 1.0f / (2.0f * kPi * one_minus_cos_max);
+  return pdf_sa_uniform_cone(one_minus_cos_from_sin2(radius * radius / dc2));
 }
 
 }  // namespace ris

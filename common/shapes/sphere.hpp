@@ -1,7 +1,7 @@
 // sphere: ray/sphere with the numerically stable quadratic of Haines, Guenther and Akenine-Moeller,
 // "Precision Improvements for Ray/Sphere Intersection", Ray Tracing Gems (2019) ch. 7, evaluated in
 // double, then re-projected onto the sphere (pbrt-v3 section 3.9.4); sampling by area and by the
-// cone of directions it subtends (pbrt-v4 Sphere::Sample, with its Taylor branch for tiny cones).
+// cone of directions it subtends (pbrt-v4 Sphere::Sample, on the warps of common/sampling.hpp).
 #pragma once
 
 #include "common/math.hpp"

@@ -1,5 +1,6 @@
 #include "common/shapes/triangle.hpp"
 
+#include "common/sampling.hpp"
 #include "common/shapes/offset.hpp"
 
 namespace ris {
@@ -21,8 +22,8 @@ Vec3 triangle_point(const Triangle& tri, const TriangleHit& h, Vec3& p_error) {
 }
 
 ShapeSample sample_triangle_area(const Triangle& tri, Vec2 u) {
-  float su = std::sqrt(u.x);
-  float b0 = 1.0f - su, b1 = u.y * su, b2 = 1.0f - b0 - b1;
+  Vec2 b = sample_uniform_triangle(u);
+  float b0 = b.x, b1 = b.y, b2 = 1.0f - b0 - b1;
   ShapeSample s;
   s.p = b0 * tri.p0 + b1 * tri.p1 + b2 * tri.p2;
   s.n = tri.normal();

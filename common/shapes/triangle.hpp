@@ -63,6 +63,7 @@ inline bool intersect_triangle(const WatertightRay& ray, const Triangle& tri, fl
   // watertight (pbrt-v4's FMA form is more accurate, and far slower without hardware FMA).
   float e0 = bx * cy - by * cx;
   float e1 = cx * ay - cy * ax;
+  if ((e0 < 0.0f && e1 > 0.0f) || (e0 > 0.0f && e1 < 0.0f)) return false;  // the same verdict, earlier
   float e2 = ax * by - ay * bx;
   if (e0 == 0.0f || e1 == 0.0f || e2 == 0.0f) {
     e0 = static_cast<float>(double(bx) * cy - double(by) * cx);
@@ -107,8 +108,7 @@ inline bool intersect_triangle(const WatertightRay& ray, const Triangle& tri, fl
 // The point, its error bound (pbrt-v3 eq. 3.11: gamma(7) sum |b_i p_i|) and the unit normal.
 Vec3 triangle_point(const Triangle& tri, const TriangleHit& h, Vec3& p_error);
 
-// Uniform by area: pdf_area = 1 / area. The square-root map b0 = 1 - sqrt(u0), b1 = u1 sqrt(u0)
-// (Turk 1990; Shirley and Chiu 1997).
+// Uniform by area: pdf_area = 1 / area, by the square-root map of common/sampling.hpp.
 ShapeSample sample_triangle_area(const Triangle& tri, Vec2 u);
 
 }  // namespace ris
