@@ -9,6 +9,8 @@
 #include <fstream>
 
 #include "common/cli.hpp"
+#include "common/image_io.hpp"
+#include "common/output.hpp"
 
 namespace {
 
@@ -160,7 +162,7 @@ TEST_CASE("an output that is a directory or an input is rejected", "[unit]") {
   CHECK(p.message.find("is the input scene") != std::string::npos);
 }
 
-TEST_CASE("parse exits 2 on a bad option and 0 on help", "[unit]") {
+TEST_CASE("parse exits 2 on a bad option or reference and 0 on help", "[unit]") {
   auto run_child = [](std::vector<std::string> args, std::string* err) {
     std::string err_path = scratch_dir() + "/stderr.txt";
     std::fflush(nullptr);
@@ -177,6 +179,7 @@ TEST_CASE("parse exits 2 on a bad option and 0 on help", "[unit]") {
       argv.push_back(name.data());
       for (std::string& a : args) argv.push_back(a.data());
       cli.parse(static_cast<int>(argv.size()), argv.data());
+      ris::load_reference_or_exit(cli.program(), options);
       _exit(0);
     }
     int status = 0;
@@ -190,4 +193,15 @@ TEST_CASE("parse exits 2 on a bad option and 0 on help", "[unit]") {
   CHECK(err.find("ch99_test: error: --spp: 'zero'") != std::string::npos);
   CHECK(run_child({"--help"}, &err) == 0);
   CHECK(err.empty());
+
+  // A reference of the wrong size, or a broken one, is refused before rendering.
+  std::string ref = scratch_dir() + "/ref4x4.pfm";
+  ris::write_image(ref, ris::Image(4, 4, ris::Rgb(0.5f)));
+  CHECK(run_child({"--size", "8x8", "--ref", ref, "scene.pov"}, &err) == 2);
+  CHECK(err.find("ch99_test: error: --ref " + ref + ": the reference is 4x4 but --size is 8x8") !=
+        std::string::npos);
+  CHECK(run_child({"--size", "4x4", "--ref", ref, "scene.pov"}, &err) == 0);
+  std::string broken = touch("broken.pfm");
+  CHECK(run_child({"--size", "4x4", "--ref", broken, "scene.pov"}, &err) == 2);
+  CHECK(err.find("not a PFM file") != std::string::npos);
 }
