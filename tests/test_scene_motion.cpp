@@ -34,7 +34,7 @@ TEST_CASE("a transform constant over the shutter does not move", "[unit]") {
   CHECK(a.effects == b.effects);
   CHECK(b.effects.names().empty());
   CHECK(same_camera(a.camera, b.camera));
-  CHECK(a.spheres[0].center == b.spheres[0].center);
+  CHECK(a.spheres[0].geom.center == b.spheres[0].geom.center);
   CHECK(a.boxes[0].xform.to_world == b.boxes[0].xform.to_world);
 }
 
@@ -45,21 +45,21 @@ TEST_CASE("moving shapes are evaluated at any shutter time", "[unit]") {
   CHECK(s.effects.motion_blur);
   REQUIRE(s.spheres[0].motion >= 0);
   const Motion& m0 = s.motions[s.spheres[0].motion];
-  CHECK(apply(m0.to_world(0.0f), Vec3(0)) == Vec3(0));
-  CHECK(apply(m0.to_world(0.25f), Vec3(0)) == Vec3(0.5f, 0, 0));
+  CHECK(apply(m0(0.0f), Vec3(0)) == Vec3(0));
+  CHECK(apply(m0(0.25f), Vec3(0)) == Vec3(0.5f, 0, 0));
   // A clock-dependent centre and radius move as a transform of the unit sphere.
   const Motion& m1 = s.motions[s.spheres[1].motion];
-  CHECK(s.spheres[1].center == Vec3(0));
-  CHECK(s.spheres[1].radius == 1.0f);
-  CHECK(apply(m1.to_world(1.0f), Vec3(1, 0, 0)) == Vec3(3, 0, 0));  // centre 1, radius 2
-  CHECK(apply(m1.to_world(0.5f), Vec3(0, 1, 0)) == Vec3(0.5f, 1.5f, 0));
+  CHECK(s.spheres[1].geom.center == Vec3(0));
+  CHECK(s.spheres[1].geom.radius == 1.0f);
+  CHECK(apply(m1(1.0f), Vec3(1, 0, 0)) == Vec3(3, 0, 0));  // centre 1, radius 2
+  CHECK(apply(m1(0.5f), Vec3(0, 1, 0)) == Vec3(0.5f, 1.5f, 0));
   // The union's children share its motion; their geometry stays in object space.
   REQUIRE(s.boxes[0].motion >= 0);
   CHECK(s.boxes[0].motion == s.triangles[0].motion);
-  CHECK(s.triangles[0].p[1] == Vec3(1, 0, 0));
+  CHECK(s.triangles[0].geom.p1 == Vec3(1, 0, 0));
   const Motion& m2 = s.motions[s.boxes[0].motion];
-  CHECK(near(apply(m2.to_world(1.0f), Vec3(1, 0, 0)), Vec3(0, 0, 0)));  // x -> -z, then + z
-  CHECK(near(apply(m2.to_world(0.0f), Vec3(1, 0, 0)), Vec3(1, 0, 1)));
+  CHECK(near(apply(m2(1.0f), Vec3(1, 0, 0)), Vec3(0, 0, 0)));  // x -> -z, then + z
+  CHECK(near(apply(m2(0.0f), Vec3(1, 0, 0)), Vec3(1, 0, 1)));
 }
 
 TEST_CASE("a moving camera is rebuilt at each time", "[unit]") {
@@ -82,21 +82,21 @@ TEST_CASE("effect analysis of scenes built in code", "[unit]") {
   glossy.phong_ks = 0.5f;
   s.materials.push_back(glossy);
   CHECK_FALSE(analyse_effects(s).glossy);  // an unused material adds nothing
-  Sphere sp;
+  SceneSphere sp;
   sp.material = 1;
   s.spheres.push_back(sp);
   CHECK(analyse_effects(s).glossy);
   Material glass;
   glass.dielectric = true;
   s.materials.push_back(glass);
-  Triangle t;
+  SceneTriangle t;
   t.material = 2;
   s.triangles.push_back(t);
   CHECK(analyse_effects(s).specular);
   Material emitter;
   emitter.emission = Rgb(1.0f);
   s.materials.push_back(emitter);
-  Plane p;
+  ScenePlane p;
   p.material = 3;
   p.light = 0;  // geometry of a ris.inc light: not an emissive surface
   s.planes.push_back(p);
@@ -117,7 +117,7 @@ TEST_CASE("effect analysis of scenes built in code", "[unit]") {
   CHECK_FALSE(analyse_effects(s).depth_of_field);
   s.camera.aperture = 0.5f;
   CHECK(analyse_effects(s).depth_of_field);
-  s.boxes.push_back(Box{});
+  s.boxes.push_back(SceneBox{});
   s.boxes[0].motion = 0;
   Effects e = analyse_effects(s);
   CHECK(e.motion_blur);

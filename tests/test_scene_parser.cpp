@@ -28,18 +28,18 @@ TEST_CASE("every object kind lands in the model", "[unit]") {
     polygon { 4, <0, 0>, <1, 0>, <0, 1>, <0, 0> }
   )");
   REQUIRE(s.spheres.size() == 1);
-  CHECK(s.spheres[0].center == Vec3(1, 2, 3));
-  CHECK(s.spheres[0].radius == 0.5f);
+  CHECK(s.spheres[0].geom.center == Vec3(1, 2, 3));
+  CHECK(s.spheres[0].geom.radius == 0.5f);
   CHECK_FALSE(s.spheres[0].has_xform);
   REQUIRE(s.boxes.size() == 1);
-  CHECK(s.boxes[0].lo == Vec3(0, -1, 0));  // corners sorted
-  CHECK(s.boxes[0].hi == Vec3(1, 1, 1));
+  CHECK(s.boxes[0].geom.lo == Vec3(0, -1, 0));  // corners sorted
+  CHECK(s.boxes[0].geom.hi == Vec3(1, 1, 1));
   REQUIRE(s.planes.size() == 1);
-  CHECK(s.planes[0].normal == Vec3(0, 1, 0));  // normalised; offset along the unit normal
-  CHECK(s.planes[0].offset == 3.0f);
+  CHECK(s.planes[0].geom.n == Vec3(0, 1, 0));  // normalised; offset along the unit normal
+  CHECK(s.planes[0].geom.distance == 3.0f);
   REQUIRE(s.discs.size() == 1);
-  CHECK(s.discs[0].radius == 2.0f);
-  CHECK(s.discs[0].hole_radius == 0.5f);
+  CHECK(s.discs[0].geom.radius == 2.0f);
+  CHECK(s.discs[0].geom.hole == 0.5f);
   REQUIRE(s.triangles.size() == 2);
   CHECK_FALSE(s.triangles[0].has_normals);
   CHECK(s.triangles[1].has_normals);
@@ -47,40 +47,40 @@ TEST_CASE("every object kind lands in the model", "[unit]") {
   REQUIRE(s.polygons.size() == 1);
   CHECK(s.polygons[0].loops.size() == 1);
   CHECK(s.polygons[0].loops[0].size() == 3);
-  CHECK(s.polygons[0].normal == Vec3(0, 0, 1));
+  CHECK(s.polygons[0].geom.normal() == Vec3(0, 0, 1));
   CHECK(s.warnings.size() == 1);  // only "no camera"
 }
 
 TEST_CASE("transforms apply in written order with POV-Ray rotations", "[unit]") {
-  CHECK(near(load("sphere { 0, 1 translate x rotate z*90 }").spheres[0].center, Vec3(0, 1, 0)));
-  CHECK(near(load("sphere { 0, 1 rotate z*90 translate x }").spheres[0].center, Vec3(1, 0, 0)));
+  CHECK(near(load("sphere { 0, 1 translate x rotate z*90 }").spheres[0].geom.center, Vec3(0, 1, 0)));
+  CHECK(near(load("sphere { 0, 1 rotate z*90 translate x }").spheres[0].geom.center, Vec3(1, 0, 0)));
   // rotate y*90 maps x to -z; x*90 maps y to z; z*90 maps x to y (povray-semantics.md § 5).
-  CHECK(near(load("sphere { x, 1 rotate y*90 }").spheres[0].center, Vec3(0, 0, -1)));
-  CHECK(near(load("sphere { y, 1 rotate x*90 }").spheres[0].center, Vec3(0, 0, 1)));
-  CHECK(near(load("sphere { x, 1 rotate z*90 }").spheres[0].center, Vec3(0, 1, 0)));
+  CHECK(near(load("sphere { x, 1 rotate y*90 }").spheres[0].geom.center, Vec3(0, 0, -1)));
+  CHECK(near(load("sphere { y, 1 rotate x*90 }").spheres[0].geom.center, Vec3(0, 0, 1)));
+  CHECK(near(load("sphere { x, 1 rotate z*90 }").spheres[0].geom.center, Vec3(0, 1, 0)));
   // rotate <90, 90, 0> is x first: y -> z -> x. (y first would give y -> y -> z.)
-  CHECK(near(load("sphere { y, 1 rotate <90, 90, 0> }").spheres[0].center, Vec3(1, 0, 0)));
+  CHECK(near(load("sphere { y, 1 rotate <90, 90, 0> }").spheres[0].geom.center, Vec3(1, 0, 0)));
   Scene s = load("sphere { <1, 1, 1>, 1 scale 2 }");
-  CHECK(s.spheres[0].center == Vec3(2, 2, 2));
-  CHECK(s.spheres[0].radius == 2.0f);
+  CHECK(s.spheres[0].geom.center == Vec3(2, 2, 2));
+  CHECK(s.spheres[0].geom.radius == 2.0f);
   s = load("sphere { 0, 1 scale <1, 2, 1> translate x }");
   REQUIRE(s.spheres[0].has_xform);  // non-uniform: the general transform is kept
   CHECK(Vec3(s.spheres[0].xform.to_world * glm::vec4(0, 1, 0, 1)) == Vec3(1, 2, 0));
   CHECK(near(Vec3(s.spheres[0].xform.to_object * glm::vec4(1, 2, 0, 1)), Vec3(0, 1, 0)));
   // matrix: POV's row-vector layout, x' = m00 x + m10 y + m20 z + m30.
   s = load("triangle { <1, 0, 0>, <0, 1, 0>, <0, 0, 1> matrix <1, 1, 0, 0, 1, 0, 0, 0, 1, 1, 2, 3> }");
-  CHECK(s.triangles[0].p[0] == Vec3(2, 3, 3));
-  CHECK(s.triangles[0].p[1] == Vec3(1, 3, 3));
+  CHECK(s.triangles[0].geom.p0 == Vec3(2, 3, 3));
+  CHECK(s.triangles[0].geom.p1 == Vec3(1, 3, 3));
   // A box stays axis aligned under translate and scale, keeps a transform under rotation.
   s = load("box { 0, 1 scale <2, 3, 4> translate -x } box { 0, 1 rotate y*30 }");
-  CHECK(s.boxes[0].lo == Vec3(-1, 0, 0));
-  CHECK(s.boxes[0].hi == Vec3(1, 3, 4));
+  CHECK(s.boxes[0].geom.lo == Vec3(-1, 0, 0));
+  CHECK(s.boxes[0].geom.hi == Vec3(1, 3, 4));
   CHECK_FALSE(s.boxes[0].has_xform);
   CHECK(s.boxes[1].has_xform);
   // A plane's normal goes through the inverse transpose.
   s = load("plane { y, 1 scale <1, 2, 1> translate x }");
-  CHECK(near(s.planes[0].normal, Vec3(0, 1, 0)));
-  CHECK(s.planes[0].offset == Approx(2.0f));
+  CHECK(near(s.planes[0].geom.n, Vec3(0, 1, 0)));
+  CHECK(s.planes[0].geom.distance == Approx(2.0f));
 }
 
 TEST_CASE("union and object pass textures and transforms to their children", "[unit]") {
@@ -94,7 +94,7 @@ TEST_CASE("union and object pass textures and transforms to their children", "[u
   REQUIRE(s.spheres.size() == 2);
   CHECK(s.materials[s.spheres[0].material].albedo == Rgb(0.5f * 0.6f));  // inherited, default diffuse 0.6
   CHECK(s.materials[s.spheres[1].material].albedo == Rgb(0.6f));          // its own texture wins
-  CHECK(s.spheres[1].center == Vec3(1, 1, 0));
+  CHECK(s.spheres[1].geom.center == Vec3(1, 1, 0));
   s = load(R"(
     #declare Ball = sphere { 0, 1 texture { pigment { rgb 0.2 } finish { diffuse 1 } } }
     #declare Pair = union { object { Ball } object { Ball translate 2*x } }
@@ -102,8 +102,8 @@ TEST_CASE("union and object pass textures and transforms to their children", "[u
     object { Ball pigment { rgb 0.7 } }
   )");
   REQUIRE(s.spheres.size() == 3);
-  CHECK(s.spheres[0].center == Vec3(0, 0, 1));
-  CHECK(s.spheres[1].center == Vec3(2, 0, 1));
+  CHECK(s.spheres[0].geom.center == Vec3(0, 0, 1));
+  CHECK(s.spheres[1].geom.center == Vec3(2, 0, 1));
   CHECK(s.materials[s.spheres[1].material].albedo == Rgb(0.2f));
   // object { Declared pigment { } } changes the declared object's pigment, keeps its finish.
   CHECK(s.materials[s.spheres[2].material].albedo == Rgb(0.7f));
@@ -133,10 +133,11 @@ TEST_CASE("polygon closing rules", "[unit]") {
     return false;
   };
   CHECK(warned("not closed"));
-  s = load("polygon { 5, <0, 0, 0>, <1, 0, 0>, <1, 1, 0.1>, <0, 1, 0>, <0, 0, 0> }");
-  CHECK(warned("not coplanar"));
+  // POV-Ray needs one plane: the shapes module's polygon refuses anything else, and so do we.
+  CHECK_THROWS_WITH(load("polygon { 5, <0, 0, 0>, <1, 0, 0>, <1, 1, 0.1>, <0, 1, 0>, <0, 0, 0> }"),
+                    Catch::Contains("polygon: "));
   s = load("polygon { 5, <0, 0, 0>, <1, 0, 0>, <1, 1, 0>, <0, 1, 0>, <0, 0, 0> scale 1e6 }");
-  CHECK_FALSE(warned("not coplanar"));
+  CHECK(s.polygons[0].geom.area() == Approx(1e12));
 }
 
 TEST_CASE("mesh and mesh2 with normals indices and textures", "[unit]") {
@@ -149,7 +150,7 @@ TEST_CASE("mesh and mesh2 with normals indices and textures", "[unit]") {
       translate x
     })");
   REQUIRE(s.triangles.size() == 2);
-  CHECK(s.triangles[0].p[1] == Vec3(2, 0, 0));
+  CHECK(s.triangles[0].geom.p1 == Vec3(2, 0, 0));
   CHECK(s.materials[s.triangles[0].material].albedo == Rgb(1.0f));
   CHECK(s.materials[s.triangles[1].material].albedo == Rgb(0.3f));
   CHECK(s.triangles[1].n[0] == Vec3(0, 0, 1));
@@ -161,7 +162,7 @@ TEST_CASE("mesh and mesh2 with normals indices and textures", "[unit]") {
       normal_indices { 2, <0,0,0>, <1,1,1> }
     })");
   REQUIRE(s.triangles.size() == 2);
-  CHECK(s.triangles[1].p[2] == Vec3(0, 1, 0));
+  CHECK(s.triangles[1].geom.p2 == Vec3(0, 1, 0));
   CHECK(s.triangles[1].n[0] == Vec3(0, 0, -1));
   // Without normal_indices the vertex indices index the normals.
   s = load("mesh2 { vertex_vectors { 3, 0, x, y } normal_vectors { 3, z, z, -z } face_indices { 1, <2, 1, 0> } }");
@@ -270,7 +271,7 @@ TEST_CASE("looks_like sits at the light and declared lights are reused", "[unit]
   CHECK(s.pov_lights[1].position == Vec3(-1, 4, 0));
   CHECK(s.pov_lights[2].position == Vec3(0, 0, 1));
   REQUIRE(s.spheres.size() == 3);
-  CHECK(s.spheres[0].center == Vec3(1, 4, 0));
+  CHECK(s.spheres[0].geom.center == Vec3(1, 4, 0));
   CHECK(s.spheres[0].no_shadow);
   CHECK(s.materials[s.spheres[0].material].emission == Rgb(3.0f));
   CHECK(s.emitters.size() == 3);
@@ -286,15 +287,15 @@ TEST_CASE("ris.inc lights are native physical lights", "[unit]") {
     object { RectLight(<0, 0, 0>, x, z, 1) translate y }
   )");
   REQUIRE(s.area_lights.size() == 3);
-  const AreaLight& r = s.area_lights[0];
-  CHECK(r.kind == AreaLight::Kind::Rect);
+  const SceneAreaLight& r = s.area_lights[0];
+  CHECK(r.kind == SceneAreaLight::Kind::Rect);
   CHECK(r.le == Rgb(10, 20, 30));
   CHECK(r.edge1 == Vec3(0.5f, 0, 0));
   REQUIRE(r.first >= 0);
   // Both triangles face cross(edge1, edge2) = (0, 0.125, 0) (here +y) and cover the parallelogram.
   for (int k = 0; k < 2; ++k) {
-    const Triangle& t = s.triangles.at(r.first + k);
-    Vec3 n = glm::cross(t.p[1] - t.p[0], t.p[2] - t.p[0]);
+    const SceneTriangle& t = s.triangles.at(r.first + k);
+    Vec3 n = glm::cross(t.geom.p1 - t.geom.p0, t.geom.p2 - t.geom.p0);
     CHECK(glm::dot(n, glm::cross(r.edge1, r.edge2)) > 0.0f);
     CHECK(glm::length(n) * 0.5f == Approx(0.0625f));
     CHECK(t.light == 0);
@@ -303,10 +304,10 @@ TEST_CASE("ris.inc lights are native physical lights", "[unit]") {
     CHECK(m.one_sided);
     CHECK(m.albedo == Rgb(0.0f));  // emitters reflect nothing
   }
-  const AreaLight& sp = s.area_lights[1];
-  CHECK(sp.kind == AreaLight::Kind::Sphere);
+  const SceneAreaLight& sp = s.area_lights[1];
+  CHECK(sp.kind == SceneAreaLight::Kind::Sphere);
   CHECK(sp.radius == 0.5f);
-  CHECK(s.spheres.at(sp.first).center == Vec3(1, 1, 1));
+  CHECK(s.spheres.at(sp.first).geom.center == Vec3(1, 1, 1));
   CHECK_FALSE(s.materials[s.spheres[sp.first].material].one_sided);
   REQUIRE(s.point_lights.size() == 1);
   CHECK(s.point_lights[0].intensity == Rgb(7.0f));
@@ -386,7 +387,7 @@ TEST_CASE("includes resolve beside the including file then in include dirs", "[u
   LoadOptions o;
   o.include_dirs.push_back((dir / "lib").string());
   Scene s = load_scene((dir / "main.pov").string(), o);
-  CHECK(s.spheres.at(0).center == Vec3(6, 5, 0));
+  CHECK(s.spheres.at(0).geom.center == Vec3(6, 5, 0));
   // #local stays inside its file.
   std::ofstream(dir / "leak.pov") << "#include \"inner.inc\"\nsphere { <L, 0, 0>, 1 }\n";
   CHECK_THROWS_WITH(load_scene((dir / "leak.pov").string(), o), Catch::Contains("undeclared identifier 'L'"));

@@ -4,6 +4,7 @@
 #include "common/scene/loader.hpp"
 
 #include <map>
+#include <optional>
 
 #include "common/scene/camera_build.hpp"
 #include "common/scene/material_build.hpp"
@@ -114,7 +115,7 @@ class Flattener {
 
   template <class Local>
   int add_motion(const Chain& chain, Local local) {
-    s_.motions.push_back(Motion{[chain, local](float t) { return Mat4(chain_matrix(chain, t) * local(t)); }});
+    s_.motions.push_back([chain, local](float t) { return Mat4(chain_matrix(chain, t) * local(t)); });
     return static_cast<int>(s_.motions.size()) - 1;
   }
 
@@ -149,14 +150,14 @@ class Flattener {
           return m;
         };
         DMat4 m;
-        Sphere sp;
+        SceneSphere sp;
         static_cast<ShapeBase&>(sp) = base;
         double scale;
         if (moves(chain, local, m)) {
           sp.motion = add_motion(chain, local);
         } else if (similarity(m, scale)) {
-          sp.center = f3(point(m, DVec3(0.0)));
-          sp.radius = static_cast<float>(scale);
+          sp.geom.center = f3(point(m, DVec3(0.0)));
+          sp.geom.radius = static_cast<float>(scale);
         } else {
           sp.has_xform = true;
           sp.xform = xform_of(m);
@@ -166,7 +167,7 @@ class Flattener {
       }
       case Node::Kind::Box: {
         DMat4 m;
-        Box b;
+        SceneBox b;
         static_cast<ShapeBase&>(b) = base;
         DVec3 lo = glm::min(n.points[0], n.points[1]), hi = glm::max(n.points[0], n.points[1]);
         bool moving = moves(chain, identity, m);
@@ -180,24 +181,24 @@ class Flattener {
           b.has_xform = true;
           b.xform = xform_of(m);
         }
-        b.lo = f3(lo);
-        b.hi = f3(hi);
+        b.geom.lo = f3(lo);
+        b.geom.hi = f3(hi);
         s_.boxes.push_back(b);
         return;
       }
       case Node::Kind::Plane: {
         DMat4 m;
-        Plane pl;
+        ScenePlane pl;
         static_cast<ShapeBase&>(pl) = base;
         DVec3 nrm = glm::normalize(n.points[0]);
         if (moves(chain, identity, m)) {
           pl.motion = chain_motion(chain);
-          pl.normal = f3(nrm);
-          pl.offset = static_cast<float>(n.a);
+          pl.geom.n = f3(nrm);
+          pl.geom.distance = static_cast<float>(n.a);
         } else {
           DVec3 wn = normal(m, nrm), wp = point(m, nrm * n.a);
-          pl.normal = f3(wn);
-          pl.offset = static_cast<float>(glm::dot(wn, wp));
+          pl.geom.n = f3(wn);
+          pl.geom.distance = static_cast<float>(glm::dot(wn, wp));
         }
         s_.planes.push_back(pl);
         return;
@@ -205,20 +206,20 @@ class Flattener {
       case Node::Kind::Disc: {
         if (!(n.a > 0.0)) throw SceneError(n.pos, "disc radius must be positive");
         DMat4 m;
-        Disc d;
+        SceneDisc d;
         static_cast<ShapeBase&>(d) = base;
         double scale;
-        d.center = f3(n.points[0]);
-        d.normal = f3(glm::normalize(n.points[1]));
-        d.radius = static_cast<float>(n.a);
-        d.hole_radius = static_cast<float>(n.b);
+        d.geom.center = f3(n.points[0]);
+        d.geom.n = f3(glm::normalize(n.points[1]));
+        d.geom.radius = static_cast<float>(n.a);
+        d.geom.hole = static_cast<float>(n.b);
         if (moves(chain, identity, m)) {
           d.motion = chain_motion(chain);
         } else if (similarity(m, scale)) {
-          d.center = f3(point(m, n.points[0]));
-          d.normal = f3(normal(m, n.points[1]));
-          d.radius = static_cast<float>(n.a * scale);
-          d.hole_radius = static_cast<float>(n.b * scale);
+          d.geom.center = f3(point(m, n.points[0]));
+          d.geom.n = f3(normal(m, n.points[1]));
+          d.geom.radius = static_cast<float>(n.a * scale);
+          d.geom.hole = static_cast<float>(n.b * scale);
         } else {
           d.has_xform = true;
           d.xform = xform_of(m);
@@ -247,13 +248,13 @@ class Flattener {
     }
     std::vector<int> textured(n.mesh_textures.size(), -1);
     for (const auto& f : faces) {
-      Triangle tri;
+      SceneTriangle tri;
       static_cast<ShapeBase&>(tri) = base;
       if (f.texture >= 0) {
         if (textured[f.texture] < 0) textured[f.texture] = material_of(&n.mesh_textures[f.texture], nullptr);
         tri.material = textured[f.texture];
       }
-      for (int k = 0; k < 3; ++k) tri.p[k] = f3(point(m, n.points[f.v[k]]));
+      tri.geom = Triangle{f3(point(m, n.points[f.v[0]])), f3(point(m, n.points[f.v[1]])), f3(point(m, n.points[f.v[2]]))};
       if (f.n[0] >= 0) {
         tri.has_normals = true;
         for (int k = 0; k < 3; ++k) {
@@ -275,11 +276,13 @@ class Flattener {
       base.motion = chain_motion(chain);
       m = DMat4(1.0);
     }
-    Polygon poly;
+    ScenePolygon poly;
     static_cast<ShapeBase&>(poly) = base;
     const auto& pts = n.points;
+    std::vector<Vec3> placed;
+    for (const auto& q : pts) placed.push_back(f3(point(m, q)));
     for (size_t i = 0; i < pts.size();) {
-      std::vector<Vec3> loop{f3(point(m, pts[i]))};
+      std::vector<Vec3> loop{placed[i]};
       size_t j = i + 1;
       bool closed = false;
       for (; j < pts.size(); ++j) {
@@ -288,33 +291,17 @@ class Flattener {
           ++j;
           break;
         }
-        loop.push_back(f3(point(m, pts[j])));
+        loop.push_back(placed[j]);
       }
       if (!closed) warn(n, "polygon is not closed (repeat the first point): closed automatically, as POV-Ray");
-      if (loop.size() < 3) warn(n, "polygon loop with fewer than 3 points ignored");
-      else poly.loops.push_back(std::move(loop));
+      poly.loops.push_back(std::move(loop));
       i = j;
     }
-    if (poly.loops.empty()) throw SceneError(n.pos, "polygon has no loop of 3 or more points");
-    DVec3 nw(0.0);  // Newell's normal of the first loop
-    const auto& l = poly.loops[0];
-    for (size_t k = 0; k < l.size(); ++k) {
-      DVec3 a(l[k]), b(l[(k + 1) % l.size()]);
-      nw += DVec3((a.y - b.y) * (a.z + b.z), (a.z - b.z) * (a.x + b.x), (a.x - b.x) * (a.y + b.y));
-    }
-    if (glm::length(nw) == 0.0) {
-      warn(n, "degenerate polygon (no area) ignored");
-      return;
-    }
-    poly.normal = f3(glm::normalize(nw));
-    // POV-Ray requires one plane; the test is relative to the polygon's own size.
-    double extent = 0.0, off_plane = 0.0;
-    for (const auto& loop : poly.loops)
-      for (const auto& q : loop) {
-        extent = std::max(extent, glm::length(DVec3(q) - DVec3(l[0])));
-        off_plane = std::max(off_plane, std::abs(glm::dot(DVec3(poly.normal), DVec3(q) - DVec3(l[0]))));
-      }
-    if (off_plane > 1e-5 * extent) warn(n, "polygon points are not coplanar: they are used as given");
+    // The geometry (even-odd fill, Newell normal, coplanarity) is common/shapes/polygon's.
+    std::string why;
+    std::optional<Polygon> geom = Polygon::from_points(placed, &why);
+    if (!geom) throw SceneError(n.pos, "polygon: " + why);
+    poly.geom = *geom;
     s_.polygons.push_back(std::move(poly));
   }
 
@@ -374,13 +361,13 @@ class Flattener {
     DMat4 m = static_matrix(n, chain, n.keyword.c_str());
     Rgb c(static_cast<float>(n.color[0]), static_cast<float>(n.color[1]), static_cast<float>(n.color[2]));
     if (n.kind == Node::Kind::PointLight) {
-      s_.point_lights.push_back(PointLight{f3(point(m, n.points[0])), c});
+      s_.point_lights.push_back(ScenePointLight{f3(point(m, n.points[0])), c});
       return;
     }
     Material mat;  // emitters reflect nothing (DESIGN.md, ris.inc)
     mat.emission = c;
     mat.one_sided = n.kind == Node::Kind::RectLight;
-    AreaLight a;
+    SceneAreaLight a;
     a.le = c;
     a.center = f3(point(m, n.points[0]));
     int light_index = static_cast<int>(s_.area_lights.size());
@@ -388,7 +375,7 @@ class Flattener {
     base.material = intern(mat);
     base.light = light_index;
     if (n.kind == Node::Kind::RectLight) {
-      a.kind = AreaLight::Kind::Rect;
+      a.kind = SceneAreaLight::Kind::Rect;
       DVec3 c0 = point(m, n.points[0]), e1 = vector(m, n.points[1]), e2 = vector(m, n.points[2]);
       if (glm::length(glm::cross(e1, e2)) == 0.0) throw SceneError(n.pos, "RectLight is degenerate after its transforms");
       a.edge1 = f3(e1);
@@ -397,21 +384,20 @@ class Flattener {
       DVec3 q[4] = {c0 - 0.5 * e1 - 0.5 * e2, c0 + 0.5 * e1 - 0.5 * e2, c0 + 0.5 * e1 + 0.5 * e2, c0 - 0.5 * e1 + 0.5 * e2};
       // Both triangles wind so that cross(p1 - p0, p2 - p0) points along cross(edge1, edge2).
       for (auto [i, j, k] : {std::array<int, 3>{0, 1, 2}, std::array<int, 3>{0, 2, 3}}) {
-        Triangle t;
+        SceneTriangle t;
         static_cast<ShapeBase&>(t) = base;
-        t.p = {f3(q[i]), f3(q[j]), f3(q[k])};
+        t.geom = Triangle{f3(q[i]), f3(q[j]), f3(q[k])};
         s_.triangles.push_back(t);
       }
     } else {
-      a.kind = AreaLight::Kind::Sphere;
+      a.kind = SceneAreaLight::Kind::Sphere;
       double scale;
       if (!similarity(m, scale)) throw SceneError(n.pos, "SphereLight under a non-uniform scale is not a sphere");
       a.radius = static_cast<float>(n.a * scale);
       a.first = static_cast<int>(s_.spheres.size());
-      Sphere sp;
+      SceneSphere sp;
       static_cast<ShapeBase&>(sp) = base;
-      sp.center = a.center;
-      sp.radius = a.radius;
+      sp.geom = Sphere{a.center, a.radius};
       s_.spheres.push_back(sp);
     }
     s_.area_lights.push_back(a);

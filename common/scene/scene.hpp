@@ -10,6 +10,8 @@
 
 #include "common/camera.hpp"
 #include "common/math.hpp"
+#include "common/shapes/plane.hpp"
+#include "common/shapes/primitive.hpp"
 
 namespace ris {
 
@@ -38,52 +40,42 @@ struct Xform {
   Mat4 to_object{1.0f};
 };
 
-// Fields every shape has.
+// Fields every shape of the scene has, beside its geometry (common/shapes/).
 struct ShapeBase {
   int material = 0;        // index into Scene::materials
   int motion = -1;         // index into Scene::motions; -1: static, geometry in world space
   int light = -1;          // index into Scene::area_lights when this shape is an emitter's geometry
   bool no_shadow = false;  // POV no_shadow (looks_like geometry): casts no shadow
-  bool has_xform = false;  // when true the geometry below is in object space, placed by xform
+  bool has_xform = false;  // when true the geometry is in object space, placed by xform
   Xform xform;
 };
 
-struct Sphere : ShapeBase {
-  Vec3 center{0.0f};
-  float radius = 1.0f;
+// The shapes of a scene: the geometry types of common/shapes/ with the fields above. Static shapes
+// are in world space (a sphere or disc under a non-uniform scale, a rotated box keep has_xform);
+// a moving shape is in object space and placed at time t by Scene::motions[motion](t).
+struct SceneSphere : ShapeBase {
+  Sphere geom;
 };
-// One triangle (triangle, smooth_triangle, mesh, mesh2; ris.inc RectLight as two). Always in world
-// space unless it moves. Normals are per-vertex shading normals (unit), present when has_normals.
-struct Triangle : ShapeBase {
-  std::array<Vec3, 3> p{};
-  std::array<Vec3, 3> n{};
+// One triangle (triangle, smooth_triangle, mesh, mesh2; a ris.inc RectLight as two).
+struct SceneTriangle : ShapeBase {
+  Triangle geom;
+  std::array<Vec3, 3> n{};  // per-vertex unit shading normals, when has_normals
   bool has_normals = false;
 };
-struct Box : ShapeBase {  // axis-aligned in its own space
-  Vec3 lo{0.0f}, hi{1.0f};
+struct SceneBox : ShapeBase {  // axis-aligned in its own space
+  Box geom;
 };
-struct Disc : ShapeBase {
-  Vec3 center{0.0f};
-  Vec3 normal{0.0f, 1.0f, 0.0f};  // unit
-  float radius = 1.0f;
-  float hole_radius = 0.0f;
+struct SceneDisc : ShapeBase {
+  Disc geom;
 };
-// POV-Ray polygon: one or more closed loops in one plane, filled by the even-odd rule.
-struct Polygon : ShapeBase {
-  std::vector<std::vector<Vec3>> loops;  // each loop without the repeated closing point
-  Vec3 normal{0.0f, 1.0f, 0.0f};        // unit, Newell's normal of the first loop
+// POV-Ray polygon: loops in one plane, filled by the even-odd rule (geom), and the loops as parsed.
+struct ScenePolygon : ShapeBase {
+  Polygon geom;
+  std::vector<std::vector<Vec3>> loops;  // each loop without its repeated closing point
 };
-// Infinite plane dot(normal, p) = offset (POV `plane { N, d }` with N normalised).
-struct Plane : ShapeBase {
-  Vec3 normal{0.0f, 1.0f, 0.0f};
-  float offset = 0.0f;
-};
-
-// A moving shape's object-to-world transform at shutter time t in [0, 1], re-evaluating the SDL
-// expressions with clock = t. It may throw SceneError if an expression fails at that t (the loader
-// has already evaluated it at the probe times without error).
-struct Motion {
-  std::function<Mat4(float)> to_world;
+// Infinite plane dot(n, p) = distance (POV `plane { N, d }` with N normalised).
+struct ScenePlane : ShapeBase {
+  Plane geom;
 };
 
 // POV-Ray light_source, POV-Ray's meaning (povray-semantics.md § 1, § 3): irradiance at normal
@@ -118,7 +110,7 @@ struct PovLight {
 
 // ris.inc physically based lights (DESIGN.md). Each has geometry in the shape lists (flagged with
 // `light`), with a black (non-reflecting) emitting material.
-struct AreaLight {
+struct SceneAreaLight {
   enum class Kind { Rect, Sphere };
   Kind kind = Kind::Rect;
   // Rect: a one-sided Lambertian parallelogram centred at center with full edges edge1, edge2,
@@ -132,7 +124,7 @@ struct AreaLight {
 };
 
 // ris.inc PointLight: isotropic, radiant intensity I (W/sr), inverse-square falloff.
-struct PointLight {
+struct ScenePointLight {
   Vec3 position{0.0f};
   Rgb intensity{0.0f};
 };
@@ -161,17 +153,20 @@ struct Effects {
 
 struct Scene {
   std::vector<Material> materials;  // materials[0] is POV-Ray's default (black pigment, diffuse 0.6)
-  std::vector<Sphere> spheres;
-  std::vector<Triangle> triangles;
-  std::vector<Box> boxes;
-  std::vector<Disc> discs;
-  std::vector<Polygon> polygons;
-  std::vector<Plane> planes;
+  std::vector<SceneSphere> spheres;
+  std::vector<SceneTriangle> triangles;
+  std::vector<SceneBox> boxes;
+  std::vector<SceneDisc> discs;
+  std::vector<ScenePolygon> polygons;
+  std::vector<ScenePlane> planes;
+  // Object to world at shutter time t in [0, 1], re-evaluating the SDL expressions with clock = t
+  // (ris::Motion of common/shapes/primitive.hpp). It may throw SceneError if an expression fails
+  // at that t; the loader has already evaluated it at the probe times without error.
   std::vector<Motion> motions;
 
   std::vector<PovLight> pov_lights;
-  std::vector<AreaLight> area_lights;
-  std::vector<PointLight> point_lights;
+  std::vector<SceneAreaLight> area_lights;
+  std::vector<ScenePointLight> point_lights;
   std::vector<ShapeRef> emitters;  // every shape with an emitting material (area-light geometry included)
 
   CameraDesc camera;                          // at clock = 0

@@ -14,7 +14,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   try {
     ris::Scene s = ris::load_scene_from_string(text, "fuzz.pov", options);
     if (s.camera_at) s.camera_at(0.3f);
-    for (const auto& m : s.motions) m.to_world(0.7f);
+    for (const auto& m : s.motions) m(0.7f);
   } catch (const ris::SceneError& e) {
     std::string shown = ris::format_scene_error(e);
     if (shown.empty()) __builtin_trap();
