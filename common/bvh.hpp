@@ -7,9 +7,16 @@
 //    intersecting. The two halves of the top levels are built on separate threads.
 //  - layout: nodes flattened depth first, 32 bytes each (pbrt-v3 LinearBVHNode): the first child
 //    follows its parent, the node stores the index of the second; leaves store a range.
-//  - traversal (bvh.cpp): a stack, near child first by the sign of the ray's direction on the
-//    node's split axis, the robust slab test of common/shapes/bounds.hpp, the watertight triangle
-//    test of common/shapes/triangle.hpp; closest hit, and any hit for shadow rays.
+//  - traversal (bvh.cpp): a stack; at an inner node both children's boxes are tested (the robust
+//    slab test of common/shapes/bounds.hpp, with the precomputed inverse direction), the nearer by
+//    entry distance is visited first and the other pushed with its entry distance, so a pushed
+//    node is dropped unopened once a closer hit is known. Leaves use the watertight triangle test
+//    of common/shapes/triangle.hpp. Closest hit, and any hit for shadow rays. (pbrt-v3's loop,
+//    where each node tests its own box and children go by the direction's sign on the split axis,
+//    traced the benchmark's Cornell primary rays about 20% slower.)
+//
+// Motion: moving primitives get bounds over the whole shutter (common/shapes/primitive.hpp says
+// exactly what those bounds guarantee) and are intersected at the ray's time.
 //
 // The scene's geometry goes into two trees: one over static triangles (the bulk), whose vertices
 // are copied in leaf order so a leaf reads consecutive memory (36 bytes per triangle), and a small

@@ -44,7 +44,7 @@ std::optional<Polygon> Polygon::from_points(const std::vector<Vec3>& points, std
   std::vector<std::vector<Vec3>> loops3;
   std::vector<Vec3> current;
   for (const Vec3& p : points) {
-    if (!current.empty() && p == current.front() && current.size() >= 1) {
+    if (!current.empty() && p == current.front()) {
       if (current.size() >= 3) loops3.push_back(current);
       current.clear();
       continue;

@@ -2,7 +2,9 @@
 // Intersection", JCGT 2(1), 2013, in the form of pbrt-v4 (shapes.cpp IntersectTriangle): translate
 // to the ray origin, permute so the ray's largest axis is z, shear the ray onto +z, and evaluate the
 // three 2-D edge functions. Edges shared by two triangles give bit-identical edge functions, so a
-// ray can never slip between them. Exact zeros are re-evaluated in double.
+// ray can never slip between them. Exact zeros are re-evaluated in double. Float products limit
+// coordinates to about 1e12 from the ray origin (beyond that t overflows and the test reports no
+// hit, never a NaN).
 #pragma once
 
 #include "common/math.hpp"
