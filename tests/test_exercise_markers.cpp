@@ -133,8 +133,8 @@ std::string chapter_of(const std::string& rel) {
 // Every region of the chapter and common sources, and each violation of the convention.
 std::vector<Region> scan_regions(std::vector<std::string>* problems) {
   static const std::regex begin_re(
-      R"(^[ \t]*// BEGIN EXERCISE (?:(ch\d\d)/)?([a-z][a-z0-9_]*(?:-[a-z0-9_]+)?)[ \t]*$)");
-  static const std::regex end_re(R"(^[ \t]*// END EXERCISE[ \t]*$)");
+      R"(^[ \t]*// BEGIN EXERCISE (?:(ch\d\d)/)?([a-z][a-z0-9_]*(?:-[a-z0-9_]+)?)[ \t\r]*$)");
+  static const std::regex end_re(R"(^[ \t]*// END EXERCISE[ \t\r]*$)");
   static const std::regex mention(R"(\b(BEGIN|END) EXERCISE\b)");
   std::vector<Region> regions;
   const fs::path root(RIS_SOURCE_DIR);

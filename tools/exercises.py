@@ -65,8 +65,8 @@ from dataclasses import dataclass, field
 SOURCE_DIRS = ("chapters", "common")
 SOURCE_EXTENSIONS = (".hpp", ".cpp", ".h", ".cc", ".hh", ".inl")
 NAME = r"[a-z][a-z0-9_]*(?:-[a-z0-9_]+)?"
-BEGIN_RE = re.compile(r"^([ \t]*)// BEGIN EXERCISE (?:(ch\d\d)/)?(" + NAME + r")[ \t]*$")
-END_RE = re.compile(r"^[ \t]*// END EXERCISE[ \t]*$")
+BEGIN_RE = re.compile(r"^([ \t]*)// BEGIN EXERCISE (?:(ch\d\d)/)?(" + NAME + r")[ \t\r]*$")
+END_RE = re.compile(r"^[ \t]*// END EXERCISE[ \t\r]*$")
 MENTION_RE = re.compile(r"\b(BEGIN|END) EXERCISE\b")
 CHAPTER_DIR_RE = re.compile(r"^chapters/(\d\d)_[^/]+/")
 STDEXCEPT_RE = re.compile(r"^[ \t]*#[ \t]*include[ \t]*<stdexcept>", re.M)
