@@ -12,6 +12,7 @@
 #include <chrono>
 #include <ctime>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <string>
@@ -197,6 +198,10 @@ struct Embree {
 
   explicit Embree(const std::vector<Triangle>& tris) {
     device = rtcNewDevice(nullptr);
+    if (!device) {
+      std::fprintf(stderr, "bench_bvh: Embree device creation failed (error %d)\n", int(rtcGetDeviceError(nullptr)));
+      std::exit(1);
+    }
     auto t0 = Clock::now();
     scene = rtcNewScene(device);
     rtcSetSceneBuildQuality(scene, RTC_BUILD_QUALITY_MEDIUM);
