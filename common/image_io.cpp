@@ -120,6 +120,8 @@ void write_pfm(const std::string& path, const Image& image) {
 void write_exr(const std::string& path, const Image& image) {
   check_writable(path, image);
   write_file_atomically(path, [&](const std::string& tmp) {
+    // tinyexr's SaveEXR leaks its header when it cannot open the file: make sure it can.
+    if (!std::ofstream(tmp, std::ios::binary)) return false;
     const char* err = nullptr;
     int rc = SaveEXR(&image.pixels()[0].r, image.width(), image.height(), 3, 0, tmp.c_str(), &err);
     if (rc != TINYEXR_SUCCESS) {

@@ -21,8 +21,11 @@
 
 // Counts every allocation of the test program (for "nothing allocates per sample"). The replaced
 // operator new uses malloc, so the replaced delete frees with free (GCC cannot see they match).
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+// AddressSanitizer replaces operator new itself: under it the count is not kept.
 static std::atomic<uint64_t> g_allocations{0};
+#ifndef __SANITIZE_ADDRESS__
+#define RIS_COUNT_ALLOCATIONS 1
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
 void* operator new(std::size_t size) {
   ++g_allocations;
   if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
@@ -30,6 +33,7 @@ void* operator new(std::size_t size) {
 }
 void operator delete(void* p) noexcept { std::free(p); }
 void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+#endif
 
 namespace {
 
@@ -294,6 +298,10 @@ TEST_CASE("nothing allocates per sample", "[unit]") {
   });
   CHECK(r.samples == uint64_t(16) * kW * kH);
   CHECK(changes <= r.passes);
+#ifdef RIS_COUNT_ALLOCATIONS
+  std::vector<int> probe(3);  // the counter does count
+  CHECK(g_allocations > seen);
+#endif
 }
 
 TEST_CASE("JSON writer output", "[unit]") {
