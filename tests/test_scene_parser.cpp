@@ -273,6 +273,8 @@ TEST_CASE("looks_like sits at the light and declared lights are reused", "[unit]
   REQUIRE(s.spheres.size() == 3);
   CHECK(s.spheres[0].geom.center == Vec3(1, 4, 0));
   CHECK(s.spheres[0].no_shadow);
+  CHECK(s.spheres[0].looks_like_of == 0);
+  CHECK(s.spheres[1].looks_like_of == 1);
   CHECK(s.materials[s.spheres[0].material].emission == Rgb(3.0f));
   CHECK(s.emitters.size() == 3);
   CHECK(s.effects.emissive_surfaces);

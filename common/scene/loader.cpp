@@ -135,6 +135,7 @@ class Flattener {
     ShapeBase base;
     base.material = material;
     base.no_shadow = no_shadow;
+    base.looks_like_of = looks_like_of_;
     auto identity = [](double) { return DMat4(1.0); };
     switch (n.kind) {
       case Node::Kind::Sphere: {
@@ -353,7 +354,9 @@ class Flattener {
       op.pos = n.pos;
       at->transforms.push_back(op);
       at->children.push_back(n.looks_like);
+      looks_like_of_ = static_cast<int>(s_.pov_lights.size()) - 1;
       node(at, chain, inherited, nullptr, interior, true);
+      looks_like_of_ = -1;
     }
   }
 
@@ -412,6 +415,7 @@ class Flattener {
   const ParsedScene& p_;
   std::map<std::vector<float>, int> index_;
   std::map<std::vector<const Node*>, int> chain_motions_;
+  int looks_like_of_ = -1;  // the light whose looks_like is being flattened
 };
 
 template <class Shapes>

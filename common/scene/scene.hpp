@@ -46,6 +46,8 @@ struct ShapeBase {
   int motion = -1;         // index into Scene::motions; -1: static, geometry in world space
   int light = -1;          // index into Scene::area_lights when this shape is an emitter's geometry
   bool no_shadow = false;  // POV no_shadow (looks_like geometry): casts no shadow
+  int looks_like_of = -1;  // index into Scene::pov_lights when this is that light's looks_like geometry:
+                           // the light_source already lights the scene (povray-semantics.md § 3)
   bool has_xform = false;  // when true the geometry is in object space, placed by xform
   Xform xform;
 };
