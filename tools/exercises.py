@@ -508,12 +508,13 @@ def write_copy(root, out, files, regions, tests, stubbed=None):
             by_file.setdefault(r.path, []).append(r)
     writer = CopyWriter(out)
     lines = {}
+    has_template = os.path.isfile(os.path.join(root, "docs/exercises.md"))
     for path in files:
         src = os.path.join(root, path)
         if os.path.islink(src) or not os.path.isfile(src):
             continue
         mode = os.stat(src).st_mode & 0o777
-        rel = "README.project.md" if path == "README.md" else path
+        rel = "README.project.md" if path == "README.md" and has_template else path
         if path in by_file:
             text = strip_text(read_text(root, path), by_file[path])
             for k, line in enumerate(text.split("\n"), 1):
@@ -524,7 +525,7 @@ def write_copy(root, out, files, regions, tests, stubbed=None):
         else:
             with open(src, "rb") as f:
                 writer.write(rel, f.read(), mode)
-    if os.path.isfile(os.path.join(root, "docs/exercises.md")):
+    if has_template:
         writer.write("README.md", student_readme(root, regions, tests, lines))
     writer.finish()
     return writer.changed
