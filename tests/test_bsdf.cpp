@@ -102,11 +102,19 @@ Chi2Result chi2_bsdf(const std::string& name, uint64_t seed, const Bsdf& bsdf, c
 
 // The float precision of comparing a sample's closed-form weight and pdf with eval and pdf_sa at
 // its world direction: the direction passes through rotations (error delta ~ 2^-21 per component)
-// before eval sees it. A Phong lobe turns an angle error delta into a relative error n alpha delta
-// (bounded here by n 2^-21 for the angles a lobe samples), and a grazing cosine into delta / cos.
-double float_tol(double n, double abs_cos) {
+// before eval sees it. A Phong lobe turns an angle error delta into a relative error
+// n tan(alpha) delta ~ n alpha delta (alpha the angle to the mirror direction), and a grazing
+// cosine into delta / cos.
+double float_tol(double n, double alpha, double abs_cos) {
   const double delta = 0x1p-21;
-  return 2e-5 + n * 2 * delta + delta / abs_cos;
+  return 2e-5 + n * alpha * delta + delta / abs_cos;
+}
+
+// The angle between wi and the mirror of wo about the normal n, in double.
+double mirror_angle(const Vec3& n, const Vec3& wo, const Vec3& wi) {
+  const DVec3 nd(n), o(wo), i(wi);
+  const DVec3 r = 2 * glm::dot(nd, o) * nd - o;
+  return std::atan2(glm::length(glm::cross(r, i)), glm::dot(r, i));
 }
 
 double rel_diff(double a, double b) { return std::abs(a - b) / std::max(std::abs(b), 1e-30); }
@@ -151,6 +159,27 @@ TEST_CASE("opaque surfaces shade the side of wo and ignore the shading normal's 
     CHECK(front.eval(wo, wi).r == Approx(front.eval(wo_m, wi_m).r).epsilon(1e-6));
     if (wo.z * wi.z <= 0) CHECK(front.eval(wo, wi) == Rgb(0.0f));
   }
+}
+
+TEST_CASE("shading normals never leak light through the geometric surface", "[unit][bsdf]") {
+  // A shading normal tilted 27 degrees from the geometric one: some directions are above the
+  // shading hemisphere but behind the surface. Reflection lobes must give them nothing.
+  const Vec3 ns = glm::normalize(Vec3(0.5f, 0.0f, 1.0f));
+  const Bsdf bsdf(phong(0.5f, 5, Rgb(0.5f)), ns, kUp);
+  Pcg32 rng(3, 1);
+  int leaky = 0;
+  for (int i = 0; i < 4000; ++i) {
+    const Vec3 wo = random_dir(rng), wi = random_dir(rng);
+    if (wo.z * wi.z < 0 && glm::dot(wo, ns) * glm::dot(wi, ns) > 0) {
+      ++leaky;
+      CHECK(bsdf.eval(wo, wi) == Rgb(0.0f));
+      CHECK(bsdf.pdf_sa(wo, wi) == 0.0f);
+    }
+    BsdfSample s;
+    if (bsdf.sample(wo, next_u(rng), rng.next_float(), Transport::Radiance, &s))
+      CHECK(s.wi.z * wo.z > 0);
+  }
+  CHECK(leaky > 100);
 }
 
 // --- modified Phong --------------------------------------------------------------------------------
@@ -299,7 +328,8 @@ TEST_CASE("sample weight equals eval cos over pdf for non-delta samples", "[unit
       const Rgb f = bsdf.eval(wo, s.wi);
       const float pdf = bsdf.pdf_sa(wo, s.wi);
       REQUIRE(pdf > 0);
-      const double tol = float_tol(m.phong_ks > 0 ? m.phong_n : 0, bsdf.abs_cos(s.wi));
+      const double tol = float_tol(m.phong_ks > 0 ? m.phong_n : 0, mirror_angle(ng, wo, s.wi),
+                                   bsdf.abs_cos(s.wi));
       for (int c = 0; c < 3; ++c)
         CHECK(rel_diff(s.weight[c], f[c] * bsdf.abs_cos(s.wi) / pdf) <= tol);
       CHECK(rel_diff(s.pdf_sa, pdf) <= tol);
@@ -566,7 +596,7 @@ TEST_CASE("exponents 1e4 and 1e5 give finite consistent sample pdf and eval", "[
         const DVec3 d = DVec3(s.wi) - DVec3(r);
         const double t = glm::dot(d, d) / 2;
         const double pdf_d = (n + 1.0) / (2 * kPiD) * std::exp(n * std::log1p(-t));
-        const double tol = float_tol(n, bsdf.abs_cos(s.wi));
+        const double tol = float_tol(n, mirror_angle(kUp, wo, s.wi), bsdf.abs_cos(s.wi));
         CHECK(rel_diff(pdf, pdf_d) <= tol);
         CHECK(rel_diff(s.pdf_sa, pdf_d) <= tol);
         CHECK(rel_diff(s.weight.r, f.r * bsdf.abs_cos(s.wi) / pdf) <= tol);
@@ -638,6 +668,10 @@ TEST_CASE("lobe flags albedo hint and bad materials", "[unit][bsdf]") {
   REQUIRE(Bsdf(mirror, kUp, kUp).sample(polar(30), Vec2(0.5f), 0.5f, Transport::Radiance, &s));
   CHECK((s.delta && s.pdf_sa == 1.0f && s.weight == Rgb(0.9f)));
   CHECK(glm::length(s.wi - polar(30, kPiD)) < 1e-6f);
+  // Glass of index 1 is no interface: the ray passes straight through, tinted.
+  REQUIRE(Bsdf(glass(1.0f, Rgb(0.5f)), kUp, kUp).sample(polar(30), Vec2(0.5f), 0.5f, Transport::Radiance, &s));
+  CHECK((s.delta && s.pdf_sa == 1.0f && s.weight == Rgb(0.5f)));
+  CHECK(glm::length(s.wi + polar(30)) < 1e-6f);
   Material bad = phong(0.5f, -1);
   CHECK_THROWS_AS(Bsdf(bad, kUp, kUp), std::invalid_argument);
   CHECK_THROWS_AS(Bsdf(glass(0.0f), kUp, kUp), std::invalid_argument);
