@@ -41,8 +41,15 @@ bool parse_number(const std::string& text, T* value) {
 }
 
 template <typename T>
+std::string number_text(T x) {
+  char buf[32];
+  auto [end, ec] = std::to_chars(buf, buf + sizeof buf, x);  // shortest round-trip form
+  return std::string(buf, end);
+}
+
+template <typename T>
 std::string range_text(T min, T max) {
-  return "[" + std::to_string(min) + ", " + std::to_string(max) + "]";
+  return "[" + number_text(min) + ", " + number_text(max) + "]";
 }
 
 // A value parser for a number in [min, max]; `kind` names what is expected ("an integer").
