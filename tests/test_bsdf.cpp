@@ -20,7 +20,7 @@ using namespace ris::test;
 namespace {
 
 constexpr double kZ = 4.5;        // z-test threshold (many tests in this file, fixed seeds)
-constexpr int kChi2Tests = 14;    // every chi-square test of this file is one family (Sidak)
+constexpr int kChi2Tests = 15;    // the chi-square tests of this file are one family (Sidak)
 const Vec3 kUp(0.0f, 0.0f, 1.0f);
 
 Material lambert(Rgb albedo) {
