@@ -1,0 +1,203 @@
+// light_sampling: a point on a light seen from a receiver, by area or by solid angle, and the pdf
+// per steradian of having drawn a given direction (for MIS). Area samples become solid-angle ones
+// through area_to_solid_angle (pbrt-v4 eq. 4.9; analytic-oracles.md A.0).
+#include <optional>
+#include <stdexcept>  // the student copy replaces the exercise by a throw
+
+#include "common/lights.hpp"
+#include "common/sampling.hpp"
+#include "common/shapes/triangle.hpp"
+#include "common/spherical_rectangle.hpp"
+
+namespace ris {
+namespace {
+
+// A point drawn per unit area (ss.pdf = pdf_area) on a light, as a direction from x: fills p, n,
+// wi, dist and the pdf per steradian at x. False when p = x or the light is grazing.
+bool area_sample_to_solid_angle(const ShapeSample& ss, const Vec3& x, LightSample* s) {
+  // BEGIN EXERCISE ch03/light_pdf_sa
+  // Convert the area density to a density over directions at x: dA = dist^2 / |cos theta_light| dw.
+  Vec3 d = ss.p - x;
+  float dist2 = glm::dot(d, d);
+  if (!(dist2 > 0.0f)) return false;
+  s->dist = std::sqrt(dist2);
+  s->wi = d / s->dist;
+  s->p = ss.p;
+  s->n = ss.n;
+  s->pdf_sa = area_to_solid_angle(ss.pdf, dist2, std::abs(glm::dot(ss.n, s->wi)));
+  return s->pdf_sa > 0.0f && std::isfinite(s->pdf_sa);
+  // END EXERCISE
+}
+
+// A light point drawn per steradian at x (pdf_sa): the direction, distance and pdf.
+bool point_seen_from(const Vec3& x, const Vec3& p, const Vec3& n, float pdf_sa, LightSample* s) {
+  Vec3 d = p - x;
+  s->dist = glm::length(d);
+  if (!(s->dist > 0.0f) || !(pdf_sa > 0.0f) || !std::isfinite(pdf_sa)) return false;
+  s->p = p;
+  s->n = n;
+  s->wi = d / s->dist;
+  s->pdf_sa = pdf_sa;
+  return true;
+}
+
+bool inside_sphere(const Sphere& sp, const Vec3& x) {
+  Vec3 d = x - sp.center;
+  return glm::dot(d, d) <= sp.radius * sp.radius;
+}
+
+bool inside_box(const Box& b, const Vec3& x) {
+  return x.x >= b.lo.x && x.x <= b.hi.x && x.y >= b.lo.y && x.y <= b.hi.y && x.z >= b.lo.z && x.z <= b.hi.z;
+}
+
+// Which side of a light point faces x, and does it emit there? Closed convex lights (spheres, boxes)
+// seen from outside hide their far side; from inside every point is seen from its inner side.
+bool emits_towards(const Light& l, const Vec3& x, const Vec3& n, const Vec3& wi) {
+  float cos_l = -glm::dot(n, wi);
+  switch (l.kind) {
+    case Light::Kind::Sphere:
+      return inside_sphere(l.sphere, x) ? l.two_sided : cos_l > 0.0f;
+    case Light::Kind::Box:
+      return inside_box(l.box, x) ? l.two_sided : cos_l > 0.0f;
+    default:
+      return cos_l > 0.0f || (l.two_sided && cos_l < 0.0f);
+  }
+}
+
+// The spherical rectangle of a rectangular light seen from x, when solid-angle sampling applies.
+std::optional<SphericalRectangle> spherical_rectangle(const Light& l, const Vec3& x, LightSamplingMode mode) {
+  if (mode != LightSamplingMode::SolidAngle || !l.rectangle) return std::nullopt;
+  SphericalRectangle sr(x, l.corner, l.e1, l.e2);
+  if (!sr.usable()) return std::nullopt;
+  return sr;
+}
+
+// POV-Ray light_source (povray-semantics.md § 1, § 3): one lightlet of the grid, chosen uniformly
+// by u, jittered by the remapped u; L = pi C fade(d) spot, the n1 n2 lightlets' share C/(n1 n2)
+// cancelling against the 1/(n1 n2) probability of the choice.
+bool sample_pov(const PovLight& pov, const Vec3& x, Vec2 u, LightSample* s) {
+  int i = 0, j = 0;
+  float ji = 0.0f, jj = 0.0f;
+  if (pov.area) {
+    float fi = u.x * static_cast<float>(pov.size1), fj = u.y * static_cast<float>(pov.size2);
+    i = std::min(static_cast<int>(fi), pov.size1 - 1);
+    j = std::min(static_cast<int>(fj), pov.size2 - 1);
+    ji = std::clamp(fi - static_cast<float>(i), 0.0f, kOneMinusEpsilon) - 0.5f;
+    jj = std::clamp(fj - static_cast<float>(j), 0.0f, kOneMinusEpsilon) - 0.5f;
+  }
+  Vec3 p = pov.lightlet(i, j, ji, jj);
+  Vec3 d = p - x;
+  float dist = glm::length(d);
+  if (!(dist > 0.0f)) return false;
+  if (pov.kind == PovLight::Kind::Parallel) {
+    // A directional light: its direction everywhere; the shadow ray ends at the light's plane.
+    Vec3 axis = pov.position - pov.point_at;
+    float len = glm::length(axis);
+    if (!(len > 0.0f)) return false;
+    s->wi = axis / len;
+    s->dist = std::max(0.0f, glm::dot(d, s->wi));
+    s->p = x + s->dist * s->wi;
+  } else {
+    s->wi = d / dist;
+    s->dist = dist;
+    s->p = p;
+  }
+  s->L = kPi * pov.color * pov.fade(dist) * pov.spot(-s->wi);
+  s->n = Vec3(0.0f);
+  s->pdf_sa = 1.0f;
+  s->delta = true;
+  return max_component(s->L) > 0.0f;
+}
+
+}  // namespace
+
+ShapeSample sample_light_area(const Light& l, Vec2 u) {
+  ShapeSample ss;
+  switch (l.kind) {
+    case Light::Kind::Parallelogram: ss = {l.corner + u.x * l.e1 + u.y * l.e2, l.n, 1.0f / l.area}; break;
+    case Light::Kind::Sphere: ss = l.sphere.sample_area(u); break;
+    case Light::Kind::Triangle:
+      ss = sample_triangle_area(l.triangle, u);
+      ss.n = l.n;
+      break;
+    case Light::Kind::Disc: ss = l.disc.sample_area(u); break;
+    case Light::Kind::Polygon: ss = l.polygon.sample_area(u); break;
+    case Light::Kind::Box: ss = l.box.sample_area(u); break;
+    case Light::Kind::Point:
+    case Light::Kind::Pov: ss.pdf = 0.0f; break;
+  }
+  return ss;
+}
+
+bool Lights::sample_light(const Light& l, const Vec3& x, Vec2 u, LightSample* s) const {
+  s->delta = false;
+  s->L = l.le;
+  ShapeSample ss;
+  switch (l.kind) {
+    case Light::Kind::Point: {
+      Vec3 d = l.position - x;
+      float dist2 = glm::dot(d, d);
+      if (!(dist2 > 0.0f)) return false;
+      s->dist = std::sqrt(dist2);
+      s->wi = d / s->dist;
+      s->p = l.position;
+      s->n = Vec3(0.0f);
+      s->L = l.le / dist2;  // I / d^2: irradiance at normal incidence
+      s->pdf_sa = 1.0f;
+      s->delta = true;
+      return std::isfinite(max_component(s->L));
+    }
+    case Light::Kind::Pov: return sample_pov(l.pov, x, u, s);
+    case Light::Kind::Parallelogram: {
+      bool front = glm::dot(x - l.corner, l.n) > 0.0f;
+      if (!front && !l.two_sided) return false;
+      if (auto sr = spherical_rectangle(l, x, mode_)) {
+        // Urena et al. 2013: uniform over the rectangle's solid angle.
+        return point_seen_from(x, sr->sample(u), l.n, static_cast<float>(1.0 / sr->solid_angle()), s);
+      }
+      break;
+    }
+    case Light::Kind::Sphere:
+      if (mode_ == LightSamplingMode::SolidAngle && !inside_sphere(l.sphere, x)) {
+        // The cone the sphere subtends: every sample is a visible point (pbrt-v4 Sphere::Sample).
+        ss = l.sphere.sample_solid_angle(x, u);
+        return point_seen_from(x, ss.p, ss.n, ss.pdf, s);
+      }
+      break;
+    default: break;
+  }
+  ss = sample_light_area(l, u);
+  if (!area_sample_to_solid_angle(ss, x, s)) return false;
+  return emits_towards(l, x, s->n, s->wi);
+}
+
+bool Lights::sample(const Vec3& x, const Vec3& n_x, float u_select, Vec2 u, LightSample* s) const {
+  float pmf = 0.0f;
+  int i = select_.sample(u_select, &pmf);
+  if (i < 0) return false;
+  if (!sample_light(lights_[static_cast<size_t>(i)], x, u, s)) return false;
+  s->light = i;
+  s->pdf_sa *= pmf;
+  bool below = n_x != Vec3(0.0f) && glm::dot(s->wi, n_x) <= 0.0f;
+  return !below && s->pdf_sa > 0.0f && std::isfinite(s->pdf_sa);
+}
+
+float Lights::pdf_sa_light(const Light& l, const Vec3& x, const Vec3& p, const Vec3& n_light,
+                           const Vec3& wi) const {
+  if (l.is_delta()) return 0.0f;
+  if (!emits_towards(l, x, n_light, wi)) return 0.0f;
+  if (l.kind == Light::Kind::Parallelogram) {
+    if (auto sr = spherical_rectangle(l, x, mode_)) return static_cast<float>(1.0 / sr->solid_angle());
+  }
+  if (l.kind == Light::Kind::Sphere && mode_ == LightSamplingMode::SolidAngle && !inside_sphere(l.sphere, x))
+    return l.sphere.pdf_sa(x, wi);
+  Vec3 d = p - x;
+  return area_to_solid_angle(1.0f / l.area, glm::dot(d, d), std::abs(glm::dot(n_light, wi)));
+}
+
+float Lights::pdf_sa(int light, const Vec3& x, const Vec3& p, const Vec3& n_light, const Vec3& wi) const {
+  if (light < 0 || static_cast<size_t>(light) >= lights_.size()) return 0.0f;
+  return select_.pmf(light) * pdf_sa_light(lights_[static_cast<size_t>(light)], x, p, n_light, wi);
+}
+
+}  // namespace ris

@@ -1,0 +1,314 @@
+// Light sampling (common/lights.hpp) against closed forms: irradiance E(x) = mean of L cos / pdf_sa
+// without occlusion, by z-tests with the estimator's own standard error (analytic-oracles.md A.1-A.3),
+// in both sampling modes; the cone estimator's variance (A.2); selection by power; pdf_sa of MIS
+// equal to the sampler's; tiny, huge, enclosing and horizon lights (issue 10); emission sampling.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <vector>
+
+#include "common/lights.hpp"
+#include "common/rng.hpp"
+
+using namespace ris;
+
+namespace {
+
+constexpr double kZ = 5.0;  // z-test bound: 5 sigma
+const LightSamplingMode kModes[] = {LightSamplingMode::Area, LightSamplingMode::SolidAngle};
+
+const char* mode_name(LightSamplingMode m) { return m == LightSamplingMode::Area ? "area" : "solid-angle"; }
+
+struct Estimate {
+  double mean = 0, var = 0, m4 = 0;  // sample mean, variance, fourth central moment
+  long n = 0, nonfinite = 0;
+  double se() const { return std::sqrt(var / double(n)); }
+};
+
+// N samples of L cos(theta_x) / pdf_sa (channel average), 0 when sample() refuses.
+Estimate estimate(const Lights& lights, const Vec3& x, const Vec3& n_x, long n, uint64_t seed) {
+  Pcg32 rng(seed, 0);
+  std::vector<double> v(static_cast<size_t>(n));
+  Estimate e;
+  e.n = n;
+  for (auto& value : v) {
+    LightSample s;
+    float us = rng.next_float();
+    Vec2 u(rng.next_float(), rng.next_float());
+    value = 0.0;
+    if (lights.sample(x, n_x, us, u, &s)) {
+      double L = (double(s.L.r) + s.L.g + s.L.b) / 3.0;
+      value = L * glm::dot(s.wi, n_x) / s.pdf_sa;
+      if (!std::isfinite(value)) {
+        ++e.nonfinite;
+        value = 0.0;
+      }
+    }
+    e.mean += value;
+  }
+  e.mean /= double(n);
+  for (double value : v) {
+    double d = value - e.mean;
+    e.var += d * d;
+    e.m4 += d * d * d * d;
+  }
+  e.var /= double(n - 1);
+  e.m4 /= double(n);
+  return e;
+}
+
+void require_matches(const Estimate& e, double exact) {
+  INFO("estimate " << e.mean << " +- " << e.se() << " exact " << exact << " z " << (e.mean - exact) / e.se());
+  CHECK(e.nonfinite == 0);
+  CHECK(std::abs(e.mean - exact) <= kZ * e.se());
+}
+
+Vec3 tilted(float deg) {  // the normal +z tilted about the x axis
+  float a = glm::radians(deg);
+  return Vec3(0.0f, -std::sin(a), std::cos(a));
+}
+
+Scene rect_scene(Vec3 center, Vec3 e1, Vec3 e2, Rgb le) {
+  Scene sc;
+  SceneAreaLight a;
+  a.kind = SceneAreaLight::Kind::Rect;
+  a.center = center;
+  a.edge1 = e1;
+  a.edge2 = e2;
+  a.le = le;
+  sc.area_lights.push_back(a);
+  return sc;
+}
+
+Scene sphere_scene(Vec3 center, float radius, Rgb le) {
+  Scene sc;
+  SceneAreaLight a;
+  a.kind = SceneAreaLight::Kind::Sphere;
+  a.center = center;
+  a.radius = radius;
+  a.le = le;
+  sc.area_lights.push_back(a);
+  return sc;
+}
+
+// Lambert's formula (analytic-oracles.md A.3): E = (L/2) |sum_i Theta_i n . normalize(u_i x u_i+1)|
+// for a polygon above the receiver's horizon; angles by angle_between (no acos near 0 and pi).
+double lambert_irradiance(const std::vector<Vec3>& poly, const Vec3& x, const Vec3& n, double le) {
+  double sum = 0.0;
+  for (size_t i = 0; i < poly.size(); ++i) {
+    Vec3 a = glm::normalize(poly[i] - x), b = glm::normalize(poly[(i + 1) % poly.size()] - x);
+    Vec3 c = glm::cross(a, b);
+    sum += double(angle_between(a, b)) * glm::dot(n, glm::normalize(c));
+  }
+  return 0.5 * le * std::abs(sum);
+}
+
+}  // namespace
+
+TEST_CASE("Lambert formula reproduces the oracle values", "[unit][ch03]") {
+  std::vector<Vec3> square = {Vec3(-0.5f, -0.5f, 1), Vec3(0.5f, -0.5f, 1), Vec3(0.5f, 0.5f, 1), Vec3(-0.5f, 0.5f, 1)};
+  CHECK(lambert_irradiance(square, Vec3(0.0f), Vec3(0, 0, 1), 1.0) / kPiD == Approx(0.239456).epsilon(1e-5));
+  // Tilted by 30 degrees (about an edge-parallel axis): 0.207375.
+  CHECK(lambert_irradiance(square, Vec3(0.0f), tilted(30), 1.0) / kPiD == Approx(0.207375).epsilon(1e-5));
+}
+
+TEST_CASE("rectangle light irradiance matches Lambert at tilted receivers", "[analytic][ch03]") {
+  Rgb le(2.0f, 1.0f, 0.5f);
+  Scene sc = rect_scene(Vec3(0.3f, 0.2f, 1.0f), Vec3(1.5f, 0, 0), Vec3(0, -1.0f, 0), le);  // emits down (-z)
+  std::vector<Vec3> poly = {Vec3(-0.45f, 0.7f, 1), Vec3(1.05f, 0.7f, 1), Vec3(1.05f, -0.3f, 1), Vec3(-0.45f, -0.3f, 1)};
+  double le_avg = (2.0 + 1.0 + 0.5) / 3.0;
+  for (LightSamplingMode mode : kModes) {
+    Lights lights(sc, mode);
+    for (float deg : {0.0f, 30.0f, 55.0f}) {
+      Vec3 n = tilted(deg);
+      INFO(mode_name(mode) << " tilt " << deg);
+      require_matches(estimate(lights, Vec3(0.0f), n, 200000, 11), lambert_irradiance(poly, Vec3(0.0f), n, le_avg));
+    }
+    // Behind the one-sided light: nothing, exactly.
+    Estimate back = estimate(lights, Vec3(0.3f, 0.2f, 2.0f), Vec3(0, 0, -1), 1000, 12);
+    CHECK(back.mean == 0.0);
+  }
+}
+
+TEST_CASE("area-sampled rectangle converts its pdf to solid angle", "[analytic][exercise][ch03][ex_light_pdf_sa]") {
+  Scene sc = rect_scene(Vec3(0, 0, 1), Vec3(1, 0, 0), Vec3(0, -1, 0), Rgb(1.0f));
+  Lights lights(sc, LightSamplingMode::Area);
+  require_matches(estimate(lights, Vec3(0.0f), tilted(30), 100000, 3), 0.207375 * kPiD);
+}
+
+TEST_CASE("solid-angle sampling of a rectangle has lower variance than area sampling", "[analytic][ch03]") {
+  // Close to a large light, area sampling's 1/d^2 weights spread widely; the spherical rectangle's
+  // weights are Le cos S, bounded. Both means agree with Lambert (above); here the spread.
+  Scene sc = rect_scene(Vec3(0, 0, 0.1f), Vec3(4, 0, 0), Vec3(0, -4, 0), Rgb(1.0f));
+  Estimate area = estimate(Lights(sc, LightSamplingMode::Area), Vec3(0.0f), Vec3(0, 0, 1), 100000, 5);
+  Estimate sa = estimate(Lights(sc, LightSamplingMode::SolidAngle), Vec3(0.0f), Vec3(0, 0, 1), 100000, 5);
+  INFO("variance area " << area.var << " solid angle " << sa.var);
+  CHECK(sa.var < 0.05 * area.var);
+  CHECK(std::abs(area.mean - sa.mean) <= kZ * std::sqrt(area.se() * area.se() + sa.se() * sa.se()));
+}
+
+TEST_CASE("disc emitter irradiance on and off axis", "[analytic][ch03]") {
+  auto disc_scene = [](Vec3 c, float radius) {
+    Scene sc;
+    Material m;
+    m.emission = Rgb(1.5f);
+    sc.materials = {Material{}, m};
+    SceneDisc d;
+    d.geom = Disc{c, Vec3(0, 0, -1), radius, 0.0f};
+    d.material = 1;
+    sc.discs.push_back(d);
+    sc.emitters.push_back({ShapeRef::Kind::Disc, 0});
+    return sc;
+  };
+  for (LightSamplingMode mode : kModes) {
+    INFO(mode_name(mode));
+    // On axis, R = 1, h = 2, receiver tilted 20 degrees: F = 0.187939.
+    Lights on_axis(disc_scene(Vec3(0, 0, 2), 1.0f), mode);
+    require_matches(estimate(on_axis, Vec3(0.0f), tilted(20), 200000, 21), kPiD * 1.5 * 0.187939);
+    // Off axis by a = 0.7, R = 1, h = 1, parallel receiver: F = 0.381019.
+    Lights off_axis(disc_scene(Vec3(0.7f, 0, 1), 1.0f), mode);
+    require_matches(estimate(off_axis, Vec3(0.0f), Vec3(0, 0, 1), 200000, 22), kPiD * 1.5 * 0.381019);
+  }
+}
+
+TEST_CASE("sphere light irradiance facing and tilted", "[analytic][ch03]") {
+  Scene sc = sphere_scene(Vec3(0, 0, 3), 1.0f, Rgb(1.0f));
+  for (LightSamplingMode mode : kModes) {
+    Lights lights(sc, mode);
+    INFO(mode_name(mode));
+    require_matches(estimate(lights, Vec3(0.0f), Vec3(0, 0, 1), 200000, 31), kPiD / 9.0);
+    require_matches(estimate(lights, Vec3(0.0f), tilted(40), 200000, 32), kPiD * 0.0851160);
+  }
+}
+
+TEST_CASE("cone estimator variance equals its closed form", "[analytic][ch03]") {
+  // A.2: cos theta uniform on [cos theta_max, 1], so the variance is (2 pi L)^2 (1 - cos)^4 / 12.
+  // The sample variance's standard error is sqrt((m4 - var^2) / N).
+  const double L = 2.0, R = 1.0, d = 3.0;
+  Lights lights(sphere_scene(Vec3(0, 0, float(d)), float(R), Rgb(float(L))), LightSamplingMode::SolidAngle);
+  Estimate e = estimate(lights, Vec3(0.0f), Vec3(0, 0, 1), 400000, 41);
+  double omc = 1.0 - std::sqrt(1.0 - (R / d) * (R / d));
+  double var = sqr(2.0 * kPiD * L) * std::pow(omc, 4) / 12.0;
+  double se_var = std::sqrt((e.m4 - e.var * e.var) / double(e.n));
+  INFO("sample variance " << e.var << " +- " << se_var << " closed form " << var);
+  CHECK(std::abs(e.var - var) <= kZ * se_var);
+  require_matches(e, kPiD * L * (R / d) * (R / d));
+}
+
+TEST_CASE("point light and POV light_source deliver their irradiance", "[analytic][ch03]") {
+  Scene sc;
+  sc.point_lights.push_back({Vec3(1, 0, 2), Rgb(3.0f)});
+  for (LightSamplingMode mode : kModes) {
+    Lights lights(sc, mode);
+    Vec3 n = glm::normalize(Vec3(0.2f, 0.1f, 1.0f));
+    LightSample s;
+    REQUIRE(lights.sample(Vec3(0.0f), n, 0.5f, Vec2(0.3f), &s));
+    CHECK(s.delta);
+    double cos = glm::dot(glm::normalize(Vec3(1, 0, 2)), n);
+    CHECK(s.L.r * glm::dot(s.wi, n) / s.pdf_sa == Approx(3.0 * cos / 5.0).epsilon(1e-5));
+  }
+  // POV-Ray: E = pi C fade(d) cos (povray-semantics.md 1.1), fade 2 / (1 + (d/FD)^P).
+  Scene pov;
+  PovLight p;
+  p.position = Vec3(0, 0, 4);
+  p.color = Rgb(0.5f);
+  p.fade_distance = 2.0f;
+  p.fade_power = 2.0f;
+  pov.pov_lights.push_back(p);
+  Lights lights(pov, LightSamplingMode::Area);
+  Vec3 n = tilted(30);
+  LightSample s;
+  REQUIRE(lights.sample(Vec3(0.0f), n, 0.1f, Vec2(0.6f), &s));
+  double expected = kPiD * 0.5 * (2.0 / (1.0 + 4.0)) * std::cos(glm::radians(30.0));
+  CHECK(s.L.g * glm::dot(s.wi, n) / s.pdf_sa == Approx(expected).epsilon(1e-5));
+}
+
+TEST_CASE("POV area_light is the average of its lightlets each shaded on its own", "[analytic][ch03]") {
+  Scene sc;
+  PovLight p;
+  p.position = Vec3(0, 0, 1);
+  p.color = Rgb(1.0f);
+  p.area = true;
+  p.axis1 = Vec3(2, 0, 0);
+  p.axis2 = Vec3(0, 2, 0);
+  p.size1 = 4;
+  p.size2 = 3;
+  p.fade_distance = 1.0f;
+  p.fade_power = 2.0f;
+  sc.pov_lights.push_back(p);
+  Vec3 x(0.4f, 0.0f, 0.0f), n(0, 0, 1);
+  double exact = 0.0;  // (1 / n1 n2) sum over the lightlets of pi C fade(d) cos
+  for (int i = 0; i < 4; ++i)
+    for (int j = 0; j < 3; ++j) {
+      Vec3 d = p.lightlet(i, j) - x;
+      float dist = glm::length(d);
+      exact += kPiD * p.fade(dist) * d.z / dist / 12.0;
+    }
+  Lights lights(sc, LightSamplingMode::SolidAngle);
+  Estimate e = estimate(lights, x, n, 100000, 51);
+  require_matches(e, exact);
+  // Not POV-Ray's centre shading (pi C fade(1) = pi): the test can tell the two apart.
+  CHECK(std::abs(e.mean - kPiD) > kZ * e.se());
+}
+
+TEST_CASE("lights are selected in proportion to their power", "[unit][ch03]") {
+  Scene sc = rect_scene(Vec3(0, 0, 2), Vec3(1, 0, 0), Vec3(0, -2, 0), Rgb(1.0f));  // pi * 2
+  SceneAreaLight sphere;
+  sphere.kind = SceneAreaLight::Kind::Sphere;
+  sphere.center = Vec3(3, 0, 2);
+  sphere.radius = 0.5f;
+  sphere.le = Rgb(0.3f, 0.6f, 0.9f);  // 4 pi^2 0.25 0.6
+  sc.area_lights.push_back(sphere);
+  sc.point_lights.push_back({Vec3(-2, 0, 2), Rgb(0.25f)});  // 4 pi 0.25
+  Lights lights(sc, LightSamplingMode::Area);
+  double powers[] = {2.0 * kPiD, 4.0 * kPiD * kPiD * 0.25 * 0.6, kPiD};
+  double total = powers[0] + powers[1] + powers[2];
+  CHECK(lights.total_power() == Approx(total).epsilon(1e-6));
+  Pcg32 rng(61, 0);
+  const long n = 300000;
+  long counts[3] = {0, 0, 0};
+  for (long k = 0; k < n; ++k) {
+    LightSample s;
+    if (lights.sample(Vec3(0.0f), Vec3(0.0f), rng.next_float(), Vec2(rng.next_float(), rng.next_float()), &s))
+      ++counts[s.light];
+  }
+  for (int i = 0; i < 3; ++i) {
+    double pmf = powers[i] / total;
+    CHECK(lights.selection_pmf(i) == Approx(pmf).epsilon(1e-6));
+    // Light 1 (the sphere) loses its far-side samples; the others never fail from x = 0 with n = 0.
+    if (i == 1) continue;
+    double sd = std::sqrt(n * pmf * (1 - pmf));
+    INFO("light " << i << " count " << counts[i] << " expected " << n * pmf);
+    CHECK(std::abs(counts[i] - n * pmf) <= kZ * sd);
+  }
+}
+
+TEST_CASE("pdf_sa for MIS equals the sampler's pdf", "[unit][ch03]") {
+  Scene sc = rect_scene(Vec3(0, 0, 2), Vec3(1, 0, 0), Vec3(0, -2, 0), Rgb(1.0f));
+  SceneAreaLight sphere;
+  sphere.kind = SceneAreaLight::Kind::Sphere;
+  sphere.center = Vec3(3, 0, 2);
+  sphere.radius = 0.5f;
+  sphere.le = Rgb(1.0f);
+  sc.area_lights.push_back(sphere);
+  SceneAreaLight skew = sc.area_lights[0];  // a parallelogram: area sampling in both modes
+  skew.edge2 = Vec3(0.5f, -2, 0);
+  skew.center = Vec3(-2, 0, 2);
+  sc.area_lights.push_back(skew);
+  for (LightSamplingMode mode : kModes) {
+    Lights lights(sc, mode);
+    Pcg32 rng(71, 0);
+    int checked = 0, bad = 0;
+    for (int k = 0; k < 20000; ++k) {
+      Vec3 x(rng.next_float() * 4 - 2, rng.next_float() * 4 - 2, rng.next_float());
+      LightSample s;
+      if (!lights.sample(x, Vec3(0, 0, 1), rng.next_float(), Vec2(rng.next_float(), rng.next_float()), &s)) continue;
+      ++checked;
+      float pdf = lights.pdf_sa(s.light, x, s.p, s.n, s.wi);
+      if (!(std::abs(pdf - s.pdf_sa) <= 1e-3f * s.pdf_sa)) ++bad;
+    }
+    INFO(mode_name(mode) << " checked " << checked);
+    CHECK(checked > 10000);
+    CHECK(bad == 0);
+  }
+}
