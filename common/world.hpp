@@ -1,0 +1,96 @@
+// world: the scene compiled for ray queries, shared by every rendering chapter (ch01-ch12).
+//
+// From a ris::Scene it builds the Bvh's SceneGeometry (static world-space triangles; spheres,
+// boxes, discs, polygons, transformed or moving triangles as ShapePrimitive; static infinite
+// planes), keeps the map from Hit::prim back to the scene's shape, and answers closest-hit and
+// shadow queries with what shading needs (SurfaceHit).
+//
+// Conventions every integrator relies on:
+//  - Hit::ng is the geometric normal of the shape (winding for triangles, outward for closed
+//    shapes, the given normal for planes and discs); it is not flipped toward the ray.
+//  - SurfaceHit::ns, the shading normal, is unit length and always on the side of ng
+//    (dot(ns, ng) >= 0): interpolated mesh normals are flipped to that side when they point away.
+//    Surfaces are two-sided: an integrator flips ng and ns together to the side of wo when it needs
+//    them facing the viewer; front_face says which side the ray came from.
+//  - Shading never sees a NaN: a mesh normal that is not finite or zero, or an interpolated normal
+//    that cancels to zero, falls back to ng.
+//  - POV-Ray's no_shadow objects (looks_like geometry) are seen by intersect() but never block
+//    occluded(). Mechanism: when the scene has any no_shadow shape, a second Bvh over the
+//    shadow-casting shapes only serves occluded() (the general and simple choice: no filter in the
+//    traversal, and shadow rays stay any-hit). Without no_shadow shapes there is one tree.
+//  - Degenerate input (zero-area triangles, spheres of zero or non-finite radius, discs of zero
+//    radius, bad mesh normals) is left out or repaired and reported once per kind in warnings().
+//  - Moving planes (a plane under a clock-dependent transform) are outside the Bvh, which keeps only
+//    static planes: they are tested one by one at the ray's time.
+//
+// The World keeps a reference to the Scene: the Scene must outlive it.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "common/bvh.hpp"
+#include "common/ray.hpp"
+#include "common/scene/scene.hpp"
+#include "common/shapes/hit.hpp"
+
+namespace ris {
+
+// A hit with what shading needs.
+struct SurfaceHit {
+  Hit hit;                            // t, p, p_error, ng (geometric normal), uv, prim, time
+  Vec3 ns{0.0f, 0.0f, 1.0f};          // unit shading normal on the side of ng (see above)
+  const Material* material = nullptr; // never null after a hit
+  ShapeRef shape;                     // which shape of the scene was hit
+  int area_light = -1;                // index into Scene::area_lights when this is light geometry
+  int emitter = -1;                   // index into Scene::emitters when the material emits
+  bool front_face = true;             // the ray arrived on the side ng points to (dot(d, ng) < 0)
+  bool no_shadow = false;             // the shape casts no shadow (POV no_shadow)
+};
+
+class World {
+ public:
+  // Builds the trees (threads = 0: all cores; the trees do not depend on it) and measures the
+  // build time. Throws std::invalid_argument for a material or motion index out of range.
+  explicit World(const Scene& scene, int threads = 0);
+
+  // The closest hit in (0, ray.tmax) at ray.time.
+  bool intersect(const Ray& ray, SurfaceHit* hit) const;
+  // Is any shadow-casting surface hit in (0, ray.tmax) at ray.time? (no_shadow shapes are not)
+  bool occluded(const Ray& ray) const;
+
+  const Scene& scene() const { return *scene_; }
+  double build_seconds() const { return build_seconds_; }
+  // One line per kind of degenerate input ("world: warning: 3 zero-area triangles left out").
+  const std::vector<std::string>& warnings() const { return warnings_; }
+  // Hit::prim ids run over [0, primitive_count()); shape_of(prim) is the scene shape behind one.
+  uint32_t primitive_count() const { return static_cast<uint32_t>(refs_.size()); }
+  ShapeRef shape_of(uint32_t prim) const { return refs_[prim]; }
+  const Bvh& bvh() const { return bvh_; }
+
+ private:
+  struct MovingPlane {
+    Plane local;     // in object space
+    int motion;      // index into Scene::motions
+    uint32_t prim;   // its Hit::prim id
+    bool casts_shadow;
+  };
+  const ShapeBase& base_of(ShapeRef ref) const;
+  Vec3 shading_normal(const SurfaceHit& sh) const;
+  bool intersect_moving_planes(const Ray& ray, bool shadow_only, Hit* hit) const;
+
+  const Scene* scene_;
+  Bvh bvh_;
+  Bvh shadow_bvh_;
+  bool separate_shadow_ = false;
+  std::vector<ShapeRef> refs_;          // by Hit::prim: Bvh order, then the moving planes
+  std::vector<MovingPlane> moving_planes_;
+  std::vector<uint8_t> use_normals_;    // per scene triangle: its mesh normals are good
+  std::array<std::vector<int>, 6> emitter_index_;  // per ShapeRef::Kind, per shape: Scene::emitters index
+  std::vector<std::string> warnings_;
+  double build_seconds_ = 0;
+};
+
+}  // namespace ris

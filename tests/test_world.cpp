@@ -1,0 +1,506 @@
+// World (common/world.hpp): closest hits against brute force over the scene's shapes, shading
+// normals, no_shadow, motion, and self-intersection of rays spawned in tiny and far enclosures.
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <filesystem>
+#include <string>
+
+#include <glm/gtc/matrix_transform.hpp>
+
+#include "common/rng.hpp"
+#include "common/scene/loader.hpp"
+#include "common/world.hpp"
+
+using namespace ris;
+
+namespace {
+
+Vec3 uniform_sphere(Pcg32& rng) {
+  float z = 1.0f - 2.0f * rng.next_float();
+  float phi = 2.0f * kPi * rng.next_float();
+  float r = std::sqrt(std::max(0.0f, 1.0f - z * z));
+  return Vec3(r * std::cos(phi), r * std::sin(phi), z);
+}
+
+// The closest hit of one scene shape, computed directly by the shape modules: static world-space
+// shapes as they are, shapes under has_xform or a motion through intersect_transformed with the
+// matrix of the ray's time, planes under a motion by taking the ray to object space (a different
+// route from World's, which moves the plane: their t agree to rounding only).
+bool shape_hit(const Scene& s, ShapeRef ref, const Ray& ray, Hit* hit) {
+  auto placed = [&](const Shape& shape, const ShapeBase& b) {
+    if (b.motion < 0 && !b.has_xform) return intersect_shape(shape, ray, ray.tmax, *hit);
+    glm::dmat4 m(b.motion >= 0 ? s.motions[b.motion](ray.time) : b.xform.to_world);
+    return intersect_transformed(shape, m, glm::inverse(m), ray, ray.tmax, *hit);
+  };
+  switch (ref.kind) {
+    case ShapeRef::Kind::Sphere: return placed(s.spheres[ref.index].geom, s.spheres[ref.index]);
+    case ShapeRef::Kind::Triangle: return placed(s.triangles[ref.index].geom, s.triangles[ref.index]);
+    case ShapeRef::Kind::Box: return placed(s.boxes[ref.index].geom, s.boxes[ref.index]);
+    case ShapeRef::Kind::Disc: return placed(s.discs[ref.index].geom, s.discs[ref.index]);
+    case ShapeRef::Kind::Polygon: return placed(s.polygons[ref.index].geom, s.polygons[ref.index]);
+    case ShapeRef::Kind::Plane: break;
+  }
+  const ScenePlane& p = s.planes[ref.index];
+  if (p.motion < 0 && !p.has_xform) return p.geom.intersect(ray, ray.tmax, *hit);
+  glm::dmat4 m(p.motion >= 0 ? s.motions[p.motion](ray.time) : p.xform.to_world), inv = glm::inverse(m);
+  Ray local = ray;
+  local.origin = Vec3(inv * glm::dvec4(glm::dvec3(ray.origin), 1.0));
+  local.dir = Vec3(inv * glm::dvec4(glm::dvec3(ray.dir), 0.0));
+  return p.geom.intersect(local, ray.tmax, *hit);
+}
+
+std::vector<ShapeRef> all_shapes(const Scene& s) {
+  std::vector<ShapeRef> refs;
+  auto add = [&](ShapeRef::Kind k, size_t n) {
+    for (size_t i = 0; i < n; ++i) refs.push_back({k, static_cast<int>(i)});
+  };
+  add(ShapeRef::Kind::Sphere, s.spheres.size());
+  add(ShapeRef::Kind::Triangle, s.triangles.size());
+  add(ShapeRef::Kind::Box, s.boxes.size());
+  add(ShapeRef::Kind::Disc, s.discs.size());
+  add(ShapeRef::Kind::Polygon, s.polygons.size());
+  add(ShapeRef::Kind::Plane, s.planes.size());
+  return refs;
+}
+
+int material_of(const Scene& s, ShapeRef r) {
+  switch (r.kind) {
+    case ShapeRef::Kind::Sphere: return s.spheres[r.index].material;
+    case ShapeRef::Kind::Triangle: return s.triangles[r.index].material;
+    case ShapeRef::Kind::Box: return s.boxes[r.index].material;
+    case ShapeRef::Kind::Disc: return s.discs[r.index].material;
+    case ShapeRef::Kind::Polygon: return s.polygons[r.index].material;
+    case ShapeRef::Kind::Plane: break;
+  }
+  return s.planes[r.index].material;
+}
+
+struct BruteHit {
+  bool found = false;
+  float t = kInfinity;
+};
+
+BruteHit brute_force(const Scene& s, const std::vector<ShapeRef>& refs, const Ray& ray) {
+  BruteHit best;
+  for (ShapeRef r : refs) {
+    Hit h;
+    if (shape_hit(s, r, ray, &h) && h.t < best.t) best = {true, h.t};
+  }
+  return best;
+}
+
+bool close_t(float a, float b) { return std::abs(a - b) <= 1e-5f * std::max(1.0f, std::abs(b)); }
+
+// Random rays: camera rays at random film positions and times, and rays spawned in random
+// directions from where those hit (so closed rooms are probed from inside). World and brute force
+// must agree on whether there is a hit, on its distance, and the shape World names must itself be
+// hit at that distance (ties between coincident surfaces may go either way).
+void check_against_brute_force(const Scene& scene, int rays, uint64_t seed) {
+  World world(scene, 2);
+  const std::vector<ShapeRef> refs = all_shapes(scene);
+  Pcg32 rng(seed, 1);
+  int hits = 0, mismatches = 0;
+  for (int i = 0; i < rays; ++i) {
+    const float time = rng.next_float();
+    Ray ray = generate_ray(scene.camera, 64, 48, Vec2(64 * rng.next_float(), 48 * rng.next_float()), Vec2(0.5f), time);
+    for (int bounce = 0; bounce < 2; ++bounce) {
+      SurfaceHit sh;
+      const bool w = world.intersect(ray, &sh);
+      const BruteHit b = brute_force(scene, refs, ray);
+      bool ok = w == b.found;
+      if (ok && w) {
+        Hit own;
+        ok = close_t(sh.hit.t, b.t) && shape_hit(scene, sh.shape, ray, &own) && close_t(own.t, b.t) &&
+             sh.material == &scene.materials[material_of(scene, sh.shape)] &&
+             std::isfinite(sh.ns.x + sh.ns.y + sh.ns.z) && glm::dot(sh.ns, sh.hit.ng) >= 0.0f;
+      }
+      if (!ok) {
+        ++mismatches;
+        UNSCOPED_INFO("ray " << i << " bounce " << bounce << ": world " << w << " t " << sh.hit.t << ", brute "
+                             << b.found << " t " << b.t);
+      }
+      if (!w) break;
+      ++hits;
+      ray = spawn_ray(sh.hit, uniform_sphere(rng));
+    }
+  }
+  CHECK(mismatches == 0);
+  CHECK(hits > rays / 4);  // the rays did meet the scene
+}
+
+Material diffuse(Rgb albedo) {
+  Material m;
+  m.albedo = albedo;
+  return m;
+}
+
+Mat4 rotation(float deg, Vec3 axis) { return glm::rotate(Mat4(1.0f), glm::radians(deg), axis); }
+
+// A scene of every shape kind, static, transformed and moving, built in code.
+Scene mixed_scene() {
+  Scene s;
+  s.materials = {Material{}, diffuse(Rgb(0.8f)), diffuse(Rgb(0.2f, 0.5f, 0.7f))};
+  s.camera = make_look_at_camera(Vec3(0, 2, -12), Vec3(0, 0, 0), Vec3(0, 1, 0), 60.0f, 4.0f / 3.0f);
+  Pcg32 rng(7, 1);
+  for (int i = 0; i < 30; ++i) {
+    SceneSphere sp;
+    sp.geom = Sphere{Vec3(8 * rng.next_float() - 4, 8 * rng.next_float() - 4, 8 * rng.next_float() - 4), 0.2f + rng.next_float()};
+    sp.material = 1 + i % 2;
+    s.spheres.push_back(sp);
+  }
+  SceneSphere ellipsoid;
+  ellipsoid.has_xform = true;
+  ellipsoid.xform.to_world = glm::translate(Mat4(1.0f), Vec3(2, 1, 0)) * rotation(30, Vec3(0, 0, 1)) *
+                             glm::scale(Mat4(1.0f), Vec3(2.0f, 0.5f, 1.0f));
+  ellipsoid.xform.to_object = glm::inverse(ellipsoid.xform.to_world);
+  s.spheres.push_back(ellipsoid);
+  for (int i = 0; i < 200; ++i) {
+    SceneTriangle t;
+    Vec3 c(10 * rng.next_float() - 5, 10 * rng.next_float() - 5, 10 * rng.next_float() - 5);
+    t.geom = Triangle{c, c + uniform_sphere(rng), c + uniform_sphere(rng)};
+    t.material = 2;
+    s.triangles.push_back(t);
+  }
+  SceneBox box;
+  box.geom = Box{Vec3(-1, -3, -1), Vec3(1, -2, 1)};
+  s.boxes.push_back(box);
+  box.has_xform = true;
+  box.xform.to_world = glm::translate(Mat4(1.0f), Vec3(-2, 2, 1)) * rotation(40, glm::normalize(Vec3(1, 1, 0)));
+  box.xform.to_object = glm::inverse(box.xform.to_world);
+  s.boxes.push_back(box);
+  SceneDisc disc;
+  disc.geom = Disc{Vec3(0, 3, 0), glm::normalize(Vec3(0.2f, 1, -0.3f)), 1.5f, 0.5f};
+  s.discs.push_back(disc);
+  ScenePolygon poly;
+  poly.geom = *Polygon::from_points({Vec3(-3, 0, 3), Vec3(-1, 0, 3), Vec3(-1, 2, 3), Vec3(-3, 2, 3), Vec3(-3, 0, 3)});
+  s.polygons.push_back(poly);
+  ScenePlane floor;
+  floor.geom = Plane{Vec3(0, 1, 0), -5.0f};
+  s.planes.push_back(floor);
+  // Moving: a sphere, a box and a tilted plane (translations and a rotation over the shutter).
+  s.motions.push_back([](float t) { return glm::translate(Mat4(1.0f), Vec3(3.0f * t, 0.0f, 0.0f)); });
+  s.motions.push_back([](float t) { return glm::translate(Mat4(1.0f), Vec3(0, -1, -3)) * rotation(90.0f * t, Vec3(0, 1, 0)); });
+  s.motions.push_back([](float t) { return rotation(20.0f * t, Vec3(1, 0, 0)); });
+  SceneSphere moving;
+  moving.geom = Sphere{Vec3(-2, -1, -2), 0.7f};
+  moving.motion = 0;
+  s.spheres.push_back(moving);
+  SceneBox spinning;
+  spinning.geom = Box{Vec3(-0.5f), Vec3(0.5f)};
+  spinning.motion = 1;
+  s.boxes.push_back(spinning);
+  ScenePlane wall;
+  wall.geom = Plane{Vec3(0, 0, -1), -9.0f};
+  wall.motion = 2;
+  s.planes.push_back(wall);
+  s.effects = analyse_effects(s);
+  return s;
+}
+
+}  // namespace
+
+TEST_CASE("world agrees with brute force on a scene built in code", "[unit]") {
+  Scene s = mixed_scene();
+  World world(s, 1);
+  CHECK(world.warnings().empty());
+  CHECK(world.primitive_count() == s.spheres.size() + s.triangles.size() + s.boxes.size() + s.discs.size() +
+                                       s.polygons.size() + s.planes.size());
+  check_against_brute_force(s, 3000, 11);
+}
+
+TEST_CASE("world agrees with brute force on every scene file", "[unit]") {
+  const std::filesystem::path dir = std::filesystem::path(RIS_SOURCE_DIR) / "scenes";
+  int scenes = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(dir)) {
+    if (entry.path().extension() != ".pov") continue;
+    INFO(entry.path().string());
+    Scene s = load_scene(entry.path().string());
+    check_against_brute_force(s, 1500, 5 + scenes);
+    ++scenes;
+  }
+  CHECK(scenes >= 5);
+}
+
+TEST_CASE("mesh normals are interpolated and faced to the geometric normal", "[unit]") {
+  Scene s;
+  s.materials = {Material{}};
+  SceneTriangle t;
+  t.geom = Triangle{Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0)};  // ng = +z by the winding
+  t.has_normals = true;
+  t.n = {glm::normalize(Vec3(-1, 0, 1)), glm::normalize(Vec3(1, 0, 1)), glm::normalize(Vec3(0, 1, 1))};
+  s.triangles.push_back(t);
+  SceneTriangle flipped = t;  // the same normals pointing away from ng: shading flips them
+  for (Vec3& n : flipped.n) n = -n;
+  for (Vec3* p : {&flipped.geom.p0, &flipped.geom.p1, &flipped.geom.p2}) p->z = -2.0f;
+  s.triangles.push_back(flipped);
+  World world(s, 1);
+  Pcg32 rng(3, 1);
+  for (int i = 0; i < 200; ++i) {
+    float b1 = rng.next_float(), b2 = rng.next_float();
+    if (b1 + b2 > 1.0f) b1 = 1.0f - b1, b2 = 1.0f - b2;
+    const float b0 = 1.0f - b1 - b2;
+    const Vec3 expected = glm::normalize(b0 * t.n[0] + b1 * t.n[1] + b2 * t.n[2]);
+    for (float z : {0.0f, -2.0f}) {
+      Ray ray{Vec3(b1, b2, 5.0f), Vec3(0, 0, -1)};
+      SurfaceHit h;
+      if (z < 0.0f) ray.origin.z = -7.0f, ray.dir = Vec3(0, 0, 1);
+      REQUIRE(world.intersect(ray, &h));
+      CHECK(h.shape.index == (z < 0.0f ? 1 : 0));
+      CHECK(h.hit.ng.z == Approx(1.0f));
+      CHECK(h.front_face == (z == 0.0f));
+      CHECK(glm::length(h.ns - expected) < 1e-5f);
+    }
+  }
+}
+
+TEST_CASE("bad mesh normals fall back to the geometric normal with one warning", "[unit]") {
+  Scene s;
+  s.materials = {Material{}};
+  for (int i = 0; i < 3; ++i) {
+    SceneTriangle t;
+    t.geom = Triangle{Vec3(0, 0, float(i)), Vec3(1, 0, float(i)), Vec3(0, 1, float(i))};
+    t.has_normals = true;
+    t.n = {Vec3(0, 0, 1), i == 0 ? Vec3(std::nanf("")) : i == 1 ? Vec3(0.0f) : Vec3(0.6f, 0, 0.8f), Vec3(0, 0, 1)};
+    s.triangles.push_back(t);
+  }
+  SceneTriangle sliver;  // zero area: left out
+  sliver.geom = Triangle{Vec3(0, 0, 9), Vec3(1, 0, 9), Vec3(2, 0, 9)};
+  s.triangles.push_back(sliver);
+  SceneSphere point;  // zero radius: left out
+  point.geom = Sphere{Vec3(0.2f, 0.2f, 8), 0.0f};
+  s.spheres.push_back(point);
+  World world(s, 1);
+  REQUIRE(world.warnings().size() == 3);  // triangles, spheres, normals: once each
+  INFO(world.warnings()[0] << "; " << world.warnings()[1] << "; " << world.warnings()[2]);
+  CHECK(world.warnings()[2].find(" 2 triangle(s)") != std::string::npos);
+  SurfaceHit h;
+  REQUIRE(world.intersect(Ray{Vec3(0.2f, 0.2f, -20), Vec3(0, 0, 1)}, &h));  // the NaN normal
+  CHECK(h.shape.kind == ShapeRef::Kind::Triangle);
+  CHECK(h.shape.index == 0);
+  CHECK(h.ns == h.hit.ng);
+  REQUIRE(world.intersect(Ray{Vec3(0.2f, 0.2f, 1.5f), Vec3(0, 0, -1)}, &h));  // the zero normal
+  CHECK(h.shape.index == 1);
+  CHECK(h.ns == h.hit.ng);
+  REQUIRE(world.intersect(Ray{Vec3(0.2f, 0.2f, 20), Vec3(0, 0, -1)}, &h));  // good normals: used
+  CHECK(h.shape.index == 2);
+  CHECK(h.ns.x > 0.0f);
+}
+
+TEST_CASE("no_shadow geometry is hit by camera rays but casts no shadow", "[unit]") {
+  Scene s;
+  s.materials = {Material{}};
+  SceneSphere ghost;
+  ghost.geom = Sphere{Vec3(0, 0, 5), 1.0f};
+  ghost.no_shadow = true;
+  s.spheres.push_back(ghost);
+  ScenePlane ghost_plane;  // a moving no_shadow plane takes the moving-plane path
+  ghost_plane.geom = Plane{Vec3(1, 0, 0), 3.0f};
+  ghost_plane.no_shadow = true;
+  ghost_plane.motion = 0;
+  s.motions.push_back([](float t) { return glm::translate(Mat4(1.0f), Vec3(t, 0, 0)); });
+  s.planes.push_back(ghost_plane);
+  const Ray through{Vec3(0, 0, 0), Vec3(0, 0, 1), 10.0f};
+  const Ray sideways{Vec3(0, 0, 0), Vec3(1, 0, 0), 10.0f};
+  {
+    World world(s, 1);
+    SurfaceHit h;
+    REQUIRE(world.intersect(through, &h));
+    CHECK(h.no_shadow);
+    CHECK(h.hit.t == Approx(4.0f));
+    REQUIRE(world.intersect(sideways, &h));
+    CHECK(h.hit.t == Approx(3.0f));
+    CHECK_FALSE(world.occluded(through));
+    CHECK_FALSE(world.occluded(sideways));
+  }
+  SceneSphere blocker;  // a shadow-casting sphere behind the ghost still blocks
+  blocker.geom = Sphere{Vec3(0, 0, 8), 1.0f};
+  s.spheres.push_back(blocker);
+  World world(s, 1);
+  CHECK(world.occluded(through));
+  Ray short_ray = through;
+  short_ray.tmax = 6.0f;  // reaches past the ghost, not to the blocker
+  CHECK_FALSE(world.occluded(short_ray));
+}
+
+TEST_CASE("moving objects are hit where the motion puts them at the ray time", "[unit]") {
+  Scene s;
+  s.materials = {Material{}};
+  s.motions.push_back([](float t) { return glm::translate(Mat4(1.0f), Vec3(4.0f * t, 0.0f, 0.0f)); });
+  SceneSphere sphere;
+  sphere.geom = Sphere{Vec3(0, 0, 10), 1.0f};
+  sphere.motion = 0;
+  s.spheres.push_back(sphere);
+  SceneBox box;  // moves up by 3 over the shutter
+  box.geom = Box{Vec3(-6, -1, 19), Vec3(-4, 1, 21)};
+  box.motion = 1;
+  s.motions.push_back([](float t) { return glm::translate(Mat4(1.0f), Vec3(0.0f, 3.0f * t, 0.0f)); });
+  s.boxes.push_back(box);
+  World world(s, 2);
+  Pcg32 rng(21, 1);
+  for (int i = 0; i < 500; ++i) {
+    const float time = rng.next_float();
+    const Vec3 centre(4.0f * time, 0.0f, 0.0f);
+    // Toward where the sphere is at `time`, from an offset: t = distance - radius.
+    Vec3 origin = centre + Vec3(0.3f, -0.2f, 0.0f);
+    Ray ray{origin, glm::normalize(Vec3(centre.x, 0, 10) - origin), kInfinity, time};
+    SurfaceHit h;
+    REQUIRE(world.intersect(ray, &h));
+    CHECK(h.shape.kind == ShapeRef::Kind::Sphere);
+    CHECK(h.hit.t == Approx(glm::length(Vec3(centre.x, 0, 10) - origin) - 1.0f).epsilon(1e-5));
+    // Where the sphere was half the shutter earlier or later it is no more (it moved 2 radii).
+    const float other = time < 0.5f ? time + 0.5f : time - 0.5f;
+    ray.time = other;
+    CHECK_FALSE((world.intersect(ray, &h) && h.shape.kind == ShapeRef::Kind::Sphere));
+    // The box's front face z = 19 at height y: hit while the box covers y, i.e. y - 3t in [-1, 1].
+    const float y = 4.0f * rng.next_float() - 1.0f;
+    const Ray up{Vec3(-5, y, 0), Vec3(0, 0, 1), kInfinity, time};
+    const bool covered = y - 3.0f * time > -1.0f && y - 3.0f * time < 1.0f;
+    const bool hit = world.intersect(up, &h) && h.shape.kind == ShapeRef::Kind::Box;
+    if (std::abs(y - 3.0f * time) < 0.999f || std::abs(y - 3.0f * time) > 1.001f) {
+      CHECK(hit == covered);
+      if (hit) CHECK(h.hit.t == Approx(19.0f));
+    }
+  }
+}
+
+namespace {
+
+// A closed enclosure of size `scale` centred at `centre`: a box (inside view), the same box as 12
+// triangles, a sphere, and a rotated box placed by a transform. A random walk inside it spawns
+// every ray from the last hit (spawn_ray: the robust offset of common/shapes/offset.hpp, no
+// scene-scale epsilon) and checks that it never finds its own surface again and never escapes:
+// in a box the next hit is on another face, in a sphere at the chord length 2 r |cos theta|.
+// The one exception is a hit on an edge (the float grid is coarse here: 1/512 of the box at 3e4,
+// 1/700 of the tiny box at 0.3, so walks do land on edges exactly): a direction into the inside of
+// one face may leave through the adjacent face at t = 0. Those escapes are counted apart, and
+// only within 64 error bounds of an edge; the measured count is printed with the checks.
+enum class Enclosure { Box, Mesh, Sphere, RotatedBox };
+
+Scene enclosure(Enclosure kind, float scale, Vec3 centre) {
+  Scene s;
+  s.materials = {Material{}};
+  const Vec3 lo = centre - Vec3(scale), hi = centre + Vec3(scale);
+  switch (kind) {
+    case Enclosure::Box: {
+      SceneBox b;
+      b.geom = Box{lo, hi};
+      s.boxes.push_back(b);
+      break;
+    }
+    case Enclosure::RotatedBox: {
+      SceneBox b;
+      b.geom = Box{Vec3(-scale), Vec3(scale)};
+      b.has_xform = true;
+      b.xform.to_world = glm::translate(Mat4(1.0f), centre) * rotation(33.0f, glm::normalize(Vec3(1, 2, 3)));
+      b.xform.to_object = glm::inverse(b.xform.to_world);
+      s.boxes.push_back(b);
+      break;
+    }
+    case Enclosure::Sphere: {
+      SceneSphere sp;
+      sp.geom = Sphere{centre, scale};
+      s.spheres.push_back(sp);
+      break;
+    }
+    case Enclosure::Mesh: {
+      auto corner = [&](int i) { return Vec3(i & 1 ? hi.x : lo.x, i & 2 ? hi.y : lo.y, i & 4 ? hi.z : lo.z); };
+      const int quads[6][4] = {{0, 1, 3, 2}, {4, 6, 7, 5}, {0, 4, 5, 1}, {2, 3, 7, 6}, {0, 2, 6, 4}, {1, 5, 7, 3}};
+      for (const auto& q : quads) {
+        for (int k = 0; k < 2; ++k) {
+          SceneTriangle t;
+          t.geom = Triangle{corner(q[0]), corner(q[1 + k]), corner(q[2 + k])};
+          s.triangles.push_back(t);
+        }
+      }
+      break;
+    }
+  }
+  return s;
+}
+
+// How far a point (in the box's own space) is from an edge of the box [lo, hi]: the distance to the
+// second-nearest face plane (the nearest is the face it lies on).
+float edge_distance(const Vec3& q, const Vec3& lo, const Vec3& hi) {
+  float d[6];
+  for (int i = 0; i < 3; ++i) d[2 * i] = std::abs(q[i] - lo[i]), d[2 * i + 1] = std::abs(q[i] - hi[i]);
+  std::sort(d, d + 6);
+  return d[1];
+}
+
+void random_walk(Enclosure kind, float scale, Vec3 centre, uint64_t seed) {
+  Scene s = enclosure(kind, scale, centre);
+  World world(s, 1);
+  Pcg32 rng(seed, 1);
+  int self_hits = 0, escapes = 0, edge_escapes = 0, bad_chords = 0;
+  const int kWalks = 200, kBounces = 50;
+  for (int w = 0; w < kWalks; ++w) {
+    Ray ray{centre, uniform_sphere(rng)};
+    SurfaceHit h;
+    if (!world.intersect(ray, &h)) {
+      ++escapes;
+      continue;
+    }
+    for (int b = 0; b < kBounces; ++b) {
+      Vec3 dir = uniform_sphere(rng);
+      // Back to the side of ng the ray came from: the inside.
+      if ((glm::dot(dir, h.hit.ng) > 0.0f) != (glm::dot(ray.dir, h.hit.ng) < 0.0f)) dir = -dir;
+      const Ray next = spawn_ray(h.hit, dir);
+      const float err = std::max(h.hit.p_error.x, std::max(h.hit.p_error.y, h.hit.p_error.z));
+      SurfaceHit n;
+      if (!world.intersect(next, &n)) {
+        // A point on (or within rounding of) an edge may leave by the adjacent face at t ~ 0,
+        // which no offset can tell from a self-hit: such escapes are counted apart. Anything
+        // farther than 64 error bounds (and ulps of p) from an edge is a leak.
+        Vec3 q = h.hit.p, lo = centre - Vec3(scale), hi = centre + Vec3(scale);
+        if (kind == Enclosure::RotatedBox) {
+          q = Vec3(glm::dmat4(s.boxes[0].xform.to_object) * glm::dvec4(glm::dvec3(h.hit.p), 1.0));
+          lo = Vec3(-scale), hi = Vec3(scale);
+        }
+        const Vec3 a = glm::abs(h.hit.p);
+        const float m = std::max(a.x, std::max(a.y, a.z)), ulp = next_float_up(m) - m;
+        if (kind != Enclosure::Sphere && edge_distance(q, lo, hi) <= 64.0f * (err + ulp))
+          ++edge_escapes;
+        else
+          ++escapes;
+        break;
+      }
+      if (kind == Enclosure::Sphere) {
+        // The exact second root from p along dir, in double: t = 2 (c - p) . dir. p lies within
+        // e = |p_error| of the sphere, which moves the root by about e / |cos theta|.
+        const double chord = 2.0 * glm::dot(DVec3(centre) - DVec3(h.hit.p), DVec3(dir));
+        const double cos_theta = std::max(std::abs(chord) / (2.0 * scale), 1e-3);
+        const double e = glm::length(h.hit.p_error) + glm::length(n.hit.p_error);
+        if (std::abs(n.hit.t - chord) > 4.0 * e / cos_theta + 1e-6 * scale) {
+          if (bad_chords < 3) UNSCOPED_INFO("t " << n.hit.t << " chord " << chord << " e " << e << " cos " << cos_theta);
+          ++bad_chords;
+        }
+      } else if (glm::dot(n.hit.ng, h.hit.ng) > 0.5f) {
+        ++self_hits;  // the same face (or its coplanar twin triangle) found again
+      }
+      ray = next;
+      h = n;
+    }
+  }
+  INFO("scale " << scale << " centre " << centre.x << " kind " << static_cast<int>(kind) << ": "
+                << edge_escapes << " escapes at edges");
+  CHECK(self_hits == 0);
+  CHECK(escapes == 0);
+  CHECK(bad_chords == 0);
+}
+
+}  // namespace
+
+// ulp(3e4) is about 0.002 in float, so an enclosure 1e-5 across cannot sit 3e4 from the origin:
+// the tiny one is tested near the origin and at 0.3 (its centre 3e4 of its own sizes away), the
+// unit one at 3e4.
+TEST_CASE("spawned rays never re-hit their own surface in tiny and far enclosures", "[unit]") {
+  const struct {
+    float scale;
+    Vec3 centre;
+  } cases[] = {{1e-5f, Vec3(0.0f)}, {1e-5f, Vec3(0.3f, -0.2f, 0.1f)}, {1.0f, Vec3(3e4f, -3e4f, 3e4f)}};
+  uint64_t seed = 1;
+  for (const auto& c : cases)
+    for (Enclosure k : {Enclosure::Box, Enclosure::Mesh, Enclosure::Sphere, Enclosure::RotatedBox})
+      random_walk(k, c.scale, c.centre, seed++);
+}
