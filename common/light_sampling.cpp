@@ -46,6 +46,36 @@ bool inside_sphere(const Sphere& sp, const Vec3& x) {
   return glm::dot(d, d) <= sp.radius * sp.radius;
 }
 
+// 1 - cos theta_max of the cone a sphere subtends from x outside it (no cancellation for tiny cones).
+float cone_one_minus_cos(const Sphere& sp, const Vec3& x) {
+  Vec3 to_c = sp.center - x;
+  return one_minus_cos_from_sin2(sp.radius * sp.radius / glm::dot(to_c, to_c));
+}
+
+// The cone the sphere subtends from x (pbrt-v4 Sphere::Sample): the direction uniform in the cone,
+// the point where it meets the sphere by the near root in double (Haines et al., RTG ch. 7). Not
+// Sphere::sample_solid_angle: its float angle at the centre snaps points together for huge
+// spheres seen from close by (r = 1e4 at 1 above: the estimate came out 41% high).
+bool sample_sphere_cone(const Sphere& sp, const Vec3& x, Vec2 u, LightSample* s) {
+  float one_minus_cos_max = cone_one_minus_cos(sp, x);
+  DVec3 to_c = DVec3(sp.center) - DVec3(x);
+  double dc = glm::length(to_c), r = sp.radius;
+  Vec3 wi = glm::normalize(Frame(Vec3(to_c / dc)).to_world(sample_uniform_cone(u, one_minus_cos_max)));
+  DVec3 w(wi);
+  double b = glm::dot(to_c, w);
+  double l = glm::length(to_c - b * w);                     // the line's distance to the centre
+  double disc = std::max(0.0, (r - l) * (r + l));           // 0 at the silhouette (rounding)
+  double t = (dc - r) * (dc + r) / (b + std::sqrt(disc));   // the near root, without cancellation
+  if (!(t > 0.0) || !std::isfinite(t)) return false;
+  DVec3 p = DVec3(x) + t * w;
+  s->p = Vec3(p);
+  s->n = Vec3(glm::normalize(p - DVec3(sp.center)));
+  s->wi = wi;
+  s->dist = static_cast<float>(t);
+  s->pdf_sa = pdf_sa_uniform_cone(one_minus_cos_max);
+  return s->pdf_sa > 0.0f && std::isfinite(s->pdf_sa);
+}
+
 bool inside_box(const Box& b, const Vec3& x) {
   return x.x >= b.lo.x && x.x <= b.hi.x && x.y >= b.lo.y && x.y <= b.hi.y && x.z >= b.lo.z && x.z <= b.hi.z;
 }
@@ -159,9 +189,7 @@ bool Lights::sample_light(const Light& l, const Vec3& x, Vec2 u, LightSample* s)
     }
     case Light::Kind::Sphere:
       if (mode_ == LightSamplingMode::SolidAngle && !inside_sphere(l.sphere, x)) {
-        // The cone the sphere subtends: every sample is a visible point (pbrt-v4 Sphere::Sample).
-        ss = l.sphere.sample_solid_angle(x, u);
-        return point_seen_from(x, ss.p, ss.n, ss.pdf, s);
+        return sample_sphere_cone(l.sphere, x, u, s);  // every sample is a visible point
       }
       break;
     default: break;
@@ -190,7 +218,7 @@ float Lights::pdf_sa_light(const Light& l, const Vec3& x, const Vec3& p, const V
     if (auto sr = spherical_rectangle(l, x, mode_)) return static_cast<float>(1.0 / sr->solid_angle());
   }
   if (l.kind == Light::Kind::Sphere && mode_ == LightSamplingMode::SolidAngle && !inside_sphere(l.sphere, x))
-    return l.sphere.pdf_sa(x, wi);
+    return pdf_sa_uniform_cone(cone_one_minus_cos(l.sphere, x));
   Vec3 d = p - x;
   return area_to_solid_angle(1.0f / l.area, glm::dot(d, d), std::abs(glm::dot(n_light, wi)));
 }

@@ -57,10 +57,12 @@ Estimate estimate(const Lights& lights, const Vec3& x, const Vec3& n_x, long n, 
   return e;
 }
 
+// The z-test, plus the float rounding of each sample (1e-5 relative, about 100 ulp) for estimators
+// of (nearly) zero variance: the cone of a tiny sphere, the inside of a sphere light.
 void require_matches(const Estimate& e, double exact) {
   INFO("estimate " << e.mean << " +- " << e.se() << " exact " << exact << " z " << (e.mean - exact) / e.se());
   CHECK(e.nonfinite == 0);
-  CHECK(std::abs(e.mean - exact) <= kZ * e.se());
+  CHECK(std::abs(e.mean - exact) <= kZ * e.se() + 1e-5 * std::abs(exact));
 }
 
 Vec3 tilted(float deg) {  // the normal +z tilted about the x axis
@@ -311,4 +313,194 @@ TEST_CASE("pdf_sa for MIS equals the sampler's pdf", "[unit][ch03]") {
     CHECK(checked > 10000);
     CHECK(bad == 0);
   }
+}
+
+TEST_CASE("tiny lights with their power held stay within 2 percent", "[stability][ch03]") {
+  // r = 1e-4 with Le r^2 = 1: E = pi Le (r/d)^2 cos (A.2) at d = 2; float 1 - cos theta_max must not
+  // cancel (sin^2 = 2.5e-9).
+  const float r = 1e-4f;
+  Scene sc = sphere_scene(Vec3(0, 0, 2), r, Rgb(1.0f / (r * r)));
+  for (LightSamplingMode mode : kModes) {
+    Lights lights(sc, mode);
+    for (float deg : {0.0f, 50.0f}) {
+      INFO(mode_name(mode) << " tilt " << deg);
+      double exact = kPiD * 0.25 * std::cos(glm::radians(double(deg)));
+      Estimate e = estimate(lights, Vec3(0.0f), tilted(deg), 100000, 81);
+      require_matches(e, exact);
+      CHECK(std::abs(e.mean - exact) <= 0.02 * exact);
+    }
+  }
+  // Tiny squares (side 1e-4: 2e-9 sr, sampled by area in both modes; side 1e-3: 2e-7 sr, by the
+  // spherical rectangle), Le A = 1, off axis: E = Le A cos_l cos_x / d^2 to O((side/d)^2).
+  for (float side : {1e-4f, 1e-3f}) {
+    Scene rs = rect_scene(Vec3(0.5f, 0, 2), Vec3(side, 0, 0), Vec3(0, -side, 0), Rgb(1.0f / (side * side)));
+    double d2 = 4.25, cos2 = 4.0 / d2;
+    for (LightSamplingMode mode : kModes) {
+      INFO(mode_name(mode) << " side " << side);
+      Estimate e = estimate(Lights(rs, mode), Vec3(0.0f), Vec3(0, 0, 1), 100000, 82);
+      require_matches(e, cos2 / d2);
+      CHECK(std::abs(e.mean - cos2 / d2) <= 0.02 * cos2 / d2);
+    }
+  }
+}
+
+TEST_CASE("huge lights with their power held stay within 2 percent", "[stability][ch03]") {
+  // r = 1e4, Le r^2 = 1. Solid angle: the centre at r + 1 (sin^2 theta_max = 0.9998, a cone of
+  // nearly a hemisphere). Area sampling sees only 5e-5 of that sphere's surface, a variance no test
+  // affords, so by area the centre is at 1.5 r (sin^2 = 4/9).
+  const float r = 1e4f;
+  struct Case {
+    LightSamplingMode mode;
+    float height;
+  };
+  for (Case c : {Case{LightSamplingMode::SolidAngle, r + 1.0f}, Case{LightSamplingMode::SolidAngle, 1.5f * r},
+                 Case{LightSamplingMode::Area, 1.5f * r}}) {
+    Lights lights(sphere_scene(Vec3(0, 0, c.height), r, Rgb(1.0f / (r * r))), c.mode);
+    double sin2 = sqr(double(r) / double(c.height));
+    double exact = kPiD * sin2 / (double(r) * r);
+    INFO(mode_name(c.mode) << " height " << c.height);
+    Estimate e = estimate(lights, Vec3(0.0f), Vec3(0, 0, 1), 100000, 91);
+    require_matches(e, exact);
+    CHECK(std::abs(e.mean - exact) <= 0.02 * exact);
+  }
+  // A 1e4 x 1e4 rectangle at height 1 (within 4e-4 sr of 2 pi) by its spherical rectangle, and at
+  // height 1e4 (F = 0.239456 by A.3) by both.
+  Scene near = rect_scene(Vec3(0, 0, 1), Vec3(r, 0, 0), Vec3(0, -r, 0), Rgb(1.0f));
+  std::vector<Vec3> poly = {Vec3(-r / 2, r / 2, 1), Vec3(r / 2, r / 2, 1), Vec3(r / 2, -r / 2, 1), Vec3(-r / 2, -r / 2, 1)};
+  double exact_near = lambert_irradiance(poly, Vec3(0.0f), Vec3(0, 0, 1), 1.0);
+  Estimate e = estimate(Lights(near, LightSamplingMode::SolidAngle), Vec3(0.0f), Vec3(0, 0, 1), 100000, 92);
+  require_matches(e, exact_near);
+  CHECK(std::abs(e.mean - exact_near) <= 0.02 * exact_near);
+  Scene far = rect_scene(Vec3(0, 0, r), Vec3(r, 0, 0), Vec3(0, -r, 0), Rgb(1.0f));
+  for (LightSamplingMode mode : kModes) {
+    INFO(mode_name(mode));
+    Estimate f = estimate(Lights(far, mode), Vec3(0.0f), Vec3(0, 0, 1), 100000, 93);
+    require_matches(f, kPiD * 0.239456);
+    CHECK(std::abs(f.mean - kPiD * 0.239456) <= 0.02 * kPiD * 0.239456);
+  }
+}
+
+TEST_CASE("receivers inside a sphere light and on emitters stay finite and unbiased", "[stability][ch03]") {
+  // Inside a sphere of radiance Le every direction sees Le: E = pi Le, wherever the receiver is.
+  Scene sc = sphere_scene(Vec3(0, 0, 1), 1.0f, Rgb(2.0f));
+  for (LightSamplingMode mode : kModes) {
+    Lights lights(sc, mode);
+    INFO(mode_name(mode));
+    require_matches(estimate(lights, Vec3(0, 0, 1), glm::normalize(Vec3(1, 2, 3)), 100000, 101), 2.0 * kPiD);
+    require_matches(estimate(lights, Vec3(0.5f, 0, 1.2f), Vec3(0, 0, -1), 100000, 102), 2.0 * kPiD);
+    // On the sphere (its lowest point), the normal into it: the sphere fills the hemisphere, pi Le;
+    // the normal out of it: nothing, and no NaN.
+    require_matches(estimate(lights, Vec3(0.0f), Vec3(0, 0, 1), 100000, 103), 2.0 * kPiD);
+    Estimate out = estimate(lights, Vec3(0.0f), Vec3(0, 0, -1), 10000, 104);
+    CHECK(out.nonfinite == 0);
+    CHECK(out.mean == 0.0);
+  }
+  // A floor point at eps from the edge of a wall light standing on it (C-14 geometry, D.7): Lambert.
+  Scene wall = rect_scene(Vec3(0, 0, 0.5f), Vec3(1, 0, 0), Vec3(0, 0, 1), Rgb(1.0f));  // emits towards -y
+  for (float eps : {1e-2f, 1e-4f}) {
+    Vec3 x(0.2f, -eps, 0.0f);
+    std::vector<Vec3> poly = {Vec3(-0.5f, 0, 0), Vec3(0.5f, 0, 0), Vec3(0.5f, 0, 1), Vec3(-0.5f, 0, 1)};
+    double exact = lambert_irradiance(poly, x, Vec3(0, 0, 1), 1.0);
+    // Area sampling's weights grow as 1/eps^2 there (D.7): at eps = 1e-4 its 2e5 samples miss the
+    // region that carries the irradiance (measured 0.056 for 1.571) and its standard error cannot
+    // tell, so only the spherical rectangle, whose weights stay below Le S, is tested that close.
+    for (LightSamplingMode mode : kModes) {
+      if (eps < 1e-3f && mode == LightSamplingMode::Area) continue;
+      INFO(mode_name(mode) << " eps " << eps);
+      require_matches(estimate(Lights(wall, mode), x, Vec3(0, 0, 1), 200000, 105), exact);
+    }
+  }
+  // On the rectangle light itself, facing out of it: the light is in the receiver's plane, E = 0.
+  Lights lw(wall, LightSamplingMode::SolidAngle);
+  Estimate on = estimate(lw, Vec3(0.1f, 0, 0.5f), Vec3(0, -1, 0), 10000, 106);
+  CHECK(on.nonfinite == 0);
+  CHECK(on.mean == 0.0);
+}
+
+TEST_CASE("lights exactly on the receiver's horizon", "[stability][ch03]") {
+  // A wall light whose lower edge lies in the receiver's tangent plane (Lambert, the polygon
+  // touching the horizon), and a sphere centred in that plane: only its upper half is seen,
+  // E = Le (alpha - sin alpha cos alpha) with sin alpha = r/d.
+  Scene wall = rect_scene(Vec3(0, 1, 0.5f), Vec3(1, 0, 0), Vec3(0, 0, 1), Rgb(1.0f));
+  std::vector<Vec3> poly = {Vec3(-0.5f, 1, 0), Vec3(0.5f, 1, 0), Vec3(0.5f, 1, 1), Vec3(-0.5f, 1, 1)};
+  double exact_wall = lambert_irradiance(poly, Vec3(0.0f), Vec3(0, 0, 1), 1.0);
+  Scene ball = sphere_scene(Vec3(3, 0, 0), 1.0f, Rgb(1.0f));
+  double alpha = std::asin(1.0 / 3.0);
+  double exact_ball = alpha - std::sin(alpha) * std::cos(alpha);
+  for (LightSamplingMode mode : kModes) {
+    INFO(mode_name(mode));
+    require_matches(estimate(Lights(wall, mode), Vec3(0.0f), Vec3(0, 0, 1), 200000, 111), exact_wall);
+    require_matches(estimate(Lights(ball, mode), Vec3(0.0f), Vec3(0, 0, 1), 200000, 112), exact_ball);
+  }
+}
+
+TEST_CASE("emitted rays carry the lights' total power", "[unit][ch12]") {
+  // Le cos / (pdf_area pdf_sa_dir) is the sum of the powers (pi Le A per emitting side, 4 pi I)
+  // for every ray: cosine directions and power selection make each ray carry the same power.
+  Scene sc = rect_scene(Vec3(0, 0, 2), Vec3(1, 0, 0), Vec3(0, -2, 0), Rgb(1.0f));
+  SceneAreaLight sphere;
+  sphere.kind = SceneAreaLight::Kind::Sphere;
+  sphere.center = Vec3(3, 0, 2);
+  sphere.radius = 0.5f;
+  sphere.le = Rgb(0.5f);
+  sc.area_lights.push_back(sphere);
+  sc.point_lights.push_back({Vec3(-2, 0, 2), Rgb(0.25f)});
+  Material m;
+  m.emission = Rgb(0.7f);
+  sc.materials = {Material{}, m};
+  SceneDisc d;
+  d.geom = Disc{Vec3(0, 3, 1), Vec3(0, 1, 0), 0.5f, 0.1f};
+  d.material = 1;
+  sc.discs.push_back(d);
+  sc.emitters.push_back({ShapeRef::Kind::Disc, 0});
+  Lights lights(sc, LightSamplingMode::Area);
+  double total = 2.0 * kPiD + 4.0 * kPiD * kPiD * 0.25 * 0.5 + kPiD + 2.0 * kPiD * 0.7 * d.geom.area();
+  REQUIRE(lights.total_power() == Approx(total).epsilon(1e-6));
+  Pcg32 rng(121, 0);
+  int bad = 0, refused = 0;
+  for (int k = 0; k < 100000; ++k) {
+    EmissionSample e;
+    if (!lights.sample_emission(rng.next_float(), Vec2(rng.next_float(), rng.next_float()),
+                                Vec2(rng.next_float(), rng.next_float()), &e)) {
+      ++refused;
+      continue;
+    }
+    double le = (double(e.Le.r) + e.Le.g + e.Le.b) / 3.0;
+    double cos = e.delta_position ? 1.0 : std::abs(glm::dot(e.dir, e.n));
+    double w = le * cos / (double(e.pdf_area) * e.pdf_sa_dir);
+    if (!(std::abs(w - total) <= 1e-4 * total)) ++bad;
+  }
+  CHECK(bad == 0);
+  CHECK(refused == 0);
+}
+
+TEST_CASE("bad light input gives clear errors", "[unit][ch03]") {
+  CHECK(parse_light_sampling_mode("area") == LightSamplingMode::Area);
+  CHECK(parse_light_sampling_mode("solid-angle") == LightSamplingMode::SolidAngle);
+  CHECK_THROWS_AS(parse_light_sampling_mode("cone"), std::invalid_argument);
+  // No lights: sample() refuses, pdf_sa is 0.
+  Lights none(Scene{}, LightSamplingMode::Area);
+  LightSample s;
+  CHECK_FALSE(none.sample(Vec3(0.0f), Vec3(0, 0, 1), 0.5f, Vec2(0.5f), &s));
+  CHECK(none.pdf_sa(0, Vec3(0.0f), Vec3(1.0f), Vec3(0, 0, 1), Vec3(0, 0, 1)) == 0.0f);
+  // A moving emitter is refused by name; an emissive plane is counted, not sampled.
+  Scene sc;
+  Material m;
+  m.emission = Rgb(1.0f);
+  sc.materials = {Material{}, m};
+  SceneSphere sp;
+  sp.material = 1;
+  sp.motion = 0;
+  sc.spheres.push_back(sp);
+  sc.emitters.push_back({ShapeRef::Kind::Sphere, 0});
+  CHECK_THROWS_WITH(Lights(sc, LightSamplingMode::Area), Catch::Contains("sphere 0") && Catch::Contains("moves"));
+  Scene pl;
+  pl.materials = sc.materials;
+  ScenePlane plane;
+  plane.material = 1;
+  pl.planes.push_back(plane);
+  pl.emitters.push_back({ShapeRef::Kind::Plane, 0});
+  Lights lp(pl, LightSamplingMode::Area);
+  CHECK(lp.empty());
+  CHECK(lp.unsampled_emitters() == 1);
 }

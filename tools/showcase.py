@@ -78,6 +78,20 @@ CHAPTERS = [
         runs=[Run(f"samples_{n}", ["--samples", str(n), "--seed", "1"]) for n in CH00_SAMPLES],
         report="ch00",
     ),
+    # ch01: every scene of scenes/ with the eye light and a few with the normal AOV, one sample per
+    # pixel (the measuring equation's one-sample estimate, as the chapter renders by default).
+    Chapter(
+        id="ch01_ray_casting",
+        title="Chapter 01: ray casting",
+        what=("One camera ray per pixel, exactly as POV-Ray builds the camera, and its closest hit in the "
+              "BVH. No light transport yet: 'shaded' is an eye light (rho |cos theta|), 'normal' the "
+              "shading normal as (n + 1) / 2. One uniformly placed sample per pixel: the Monte Carlo "
+              "estimate of the box-filtered measuring equation, so edges are ragged."),
+        runs=[Run(f"{stem}_{aov}", ["--aov", aov, "--size", "160x120", "--seed", "1"],
+                  scene=f"scenes/{stem}.pov", images=["png"])
+              for stem in sorted(f[:-4] for f in os.listdir(os.path.join(ROOT, "scenes")) if f.endswith(".pov"))
+              for aov in (("shaded", "normal") if stem in ("cornell_box", "smallpt") else ("shaded",))],
+    ),
 ]
 
 
