@@ -93,6 +93,16 @@ Scene sphere_scene(Vec3 center, float radius, Rgb le) {
   return sc;
 }
 
+// A 1 x 2 rectangle (Phi = 2 pi), a sphere of radius 0.5 and radiance sphere_le
+// (Phi = pi^2 mean(sphere_le)) and a point light of I = 0.25 (Phi = pi).
+Scene mixed_scene(Rgb sphere_le) {
+  Scene sc = rect_scene(Vec3(0, 0, 2), Vec3(1, 0, 0), Vec3(0, -2, 0), Rgb(1.0f));
+  Scene ball = sphere_scene(Vec3(3, 0, 2), 0.5f, sphere_le);
+  sc.area_lights.push_back(ball.area_lights[0]);
+  sc.point_lights.push_back({Vec3(-2, 0, 2), Rgb(0.25f)});
+  return sc;
+}
+
 // Lambert's formula (analytic-oracles.md A.3): E = (L/2) |sum_i Theta_i n . normalize(u_i x u_i+1)|
 // for a polygon above the receiver's horizon; angles by angle_between (no acos near 0 and pi).
 double lambert_irradiance(const std::vector<Vec3>& poly, const Vec3& x, const Vec3& n, double le) {
@@ -254,14 +264,7 @@ TEST_CASE("POV area_light is the average of its lightlets each shaded on its own
 }
 
 TEST_CASE("lights are selected in proportion to their power", "[unit][ch03]") {
-  Scene sc = rect_scene(Vec3(0, 0, 2), Vec3(1, 0, 0), Vec3(0, -2, 0), Rgb(1.0f));  // pi * 2
-  SceneAreaLight sphere;
-  sphere.kind = SceneAreaLight::Kind::Sphere;
-  sphere.center = Vec3(3, 0, 2);
-  sphere.radius = 0.5f;
-  sphere.le = Rgb(0.3f, 0.6f, 0.9f);  // 4 pi^2 0.25 0.6
-  sc.area_lights.push_back(sphere);
-  sc.point_lights.push_back({Vec3(-2, 0, 2), Rgb(0.25f)});  // 4 pi 0.25
+  Scene sc = mixed_scene(Rgb(0.3f, 0.6f, 0.9f));
   Lights lights(sc, LightSamplingMode::Area);
   double powers[] = {2.0 * kPiD, 4.0 * kPiD * kPiD * 0.25 * 0.6, kPiD};
   double total = powers[0] + powers[1] + powers[2];
@@ -286,13 +289,7 @@ TEST_CASE("lights are selected in proportion to their power", "[unit][ch03]") {
 }
 
 TEST_CASE("pdf_sa for MIS equals the sampler's pdf", "[unit][ch03]") {
-  Scene sc = rect_scene(Vec3(0, 0, 2), Vec3(1, 0, 0), Vec3(0, -2, 0), Rgb(1.0f));
-  SceneAreaLight sphere;
-  sphere.kind = SceneAreaLight::Kind::Sphere;
-  sphere.center = Vec3(3, 0, 2);
-  sphere.radius = 0.5f;
-  sphere.le = Rgb(1.0f);
-  sc.area_lights.push_back(sphere);
+  Scene sc = mixed_scene(Rgb(1.0f));
   SceneAreaLight skew = sc.area_lights[0];  // a parallelogram: area sampling in both modes
   skew.edge2 = Vec3(0.5f, -2, 0);
   skew.center = Vec3(-2, 0, 2);
@@ -304,13 +301,15 @@ TEST_CASE("pdf_sa for MIS equals the sampler's pdf", "[unit][ch03]") {
     for (int k = 0; k < 20000; ++k) {
       Vec3 x(rng.next_float() * 4 - 2, rng.next_float() * 4 - 2, rng.next_float());
       LightSample s;
-      if (!lights.sample(x, Vec3(0, 0, 1), rng.next_float(), Vec2(rng.next_float(), rng.next_float()), &s)) continue;
+      if (!lights.sample(x, Vec3(0, 0, 1), rng.next_float(), Vec2(rng.next_float(), rng.next_float()), &s) ||
+          s.delta)
+        continue;
       ++checked;
       float pdf = lights.pdf_sa(s.light, x, s.p, s.n, s.wi);
       if (!(std::abs(pdf - s.pdf_sa) <= 1e-3f * s.pdf_sa)) ++bad;
     }
     INFO(mode_name(mode) << " checked " << checked);
-    CHECK(checked > 10000);
+    CHECK(checked > 5000);
     CHECK(bad == 0);
   }
 }
@@ -437,14 +436,7 @@ TEST_CASE("lights exactly on the receiver's horizon", "[stability][ch03]") {
 TEST_CASE("emitted rays carry the lights' total power", "[unit][ch12]") {
   // Le cos / (pdf_area pdf_sa_dir) is the sum of the powers (pi Le A per emitting side, 4 pi I)
   // for every ray: cosine directions and power selection make each ray carry the same power.
-  Scene sc = rect_scene(Vec3(0, 0, 2), Vec3(1, 0, 0), Vec3(0, -2, 0), Rgb(1.0f));
-  SceneAreaLight sphere;
-  sphere.kind = SceneAreaLight::Kind::Sphere;
-  sphere.center = Vec3(3, 0, 2);
-  sphere.radius = 0.5f;
-  sphere.le = Rgb(0.5f);
-  sc.area_lights.push_back(sphere);
-  sc.point_lights.push_back({Vec3(-2, 0, 2), Rgb(0.25f)});
+  Scene sc = mixed_scene(Rgb(0.5f));
   Material m;
   m.emission = Rgb(0.7f);
   sc.materials = {Material{}, m};

@@ -5,10 +5,19 @@ the generic section (what it shows, a table of its runs, their images) unless it
 module tools/report_<name>.py with a function section(chapter, runs, out_dir) -> HTML string, which
 then writes its own figures and tables. All paths in the page are relative to out/report/, so the
 directory can be moved or archived as a whole.
+
+"What accuracy costs in time" at a glance: the page opens with a summary table (id "summary"), one
+row per case of every chapter that measured its error and time: the most efficient strategy
+(efficiency = 1 / (MSE x seconds)), how many times more efficient it is than the runner-up, and the
+seconds it needs to halve its error. A chapter's report module may provide summary(chapter, runs) ->
+[SummaryRow]; otherwise the rows come from the runs' stats ("convergence", else "error" and
+"seconds"), one row for the chapter.
 """
 
+import dataclasses
 import html
 import importlib
+import math
 import os
 
 STYLE = """
@@ -21,6 +30,7 @@ tr.best td { background: #e6f4e6; font-weight: bold; }
 img { max-width: 100%; border: 1px solid #ddd; margin: 0.5em 0; }
 .error { color: #a00; } .note { color: #555; font-size: 0.9em; }
 nav a { margin-right: 1em; }
+#summary td.best { background: #e6f4e6; font-weight: bold; }
 """
 
 
@@ -105,6 +115,98 @@ def plot_convergence(curves, path):
     plt.close(fig)
 
 
+@dataclasses.dataclass
+class SummaryRow:
+    """One line of the summary: the best strategy of one case and what halving its error costs."""
+    case: str                       # experiment or scene; "" when the chapter has one case
+    strategy: str                   # the most efficient strategy (run or estimator name)
+    error: float                    # its error: RMSE (renders) or standard error (estimators)
+    seconds: float                  # the time it took for that error
+    slope: float = None             # fitted d log(error) / d log(cost); None when not measured
+    margin: float = None            # its efficiency over the runner-up's; None without one
+    note: str = ""
+
+    @property
+    def seconds_to_halve(self):
+        """Error ~ cost^slope: half the error costs 2^(1/|slope|) times the time (4x at -0.5)."""
+        factor = halving_factor(self.slope if self.slope is not None else -0.5)
+        return self.seconds * factor if factor else None
+
+
+def slope(xs, ys):
+    """Least-squares slope of log y over log x; None with fewer than two usable points."""
+    pts = [(math.log(x), math.log(y)) for x, y in zip(xs, ys) if x and y and x > 0 and y > 0]
+    if len(pts) < 2:
+        return None
+    mx = sum(p[0] for p in pts) / len(pts)
+    my = sum(p[1] for p in pts) / len(pts)
+    sxx = sum((p[0] - mx) ** 2 for p in pts)
+    return sum((p[0] - mx) * (p[1] - my) for p in pts) / sxx if sxx > 0 else None
+
+
+def halving_factor(s):
+    """How many times the cost halves an error that falls like cost^s; None unless s < 0."""
+    return 2 ** (1 / -s) if s is not None and s < 0 else None
+
+
+def efficiency(error, seconds):
+    """1 / (MSE x seconds) (Veach 1997, 2.4: efficiency of an estimator)."""
+    return 1 / (error * error * seconds) if error and seconds and error > 0 and seconds > 0 else None
+
+
+def generic_summary(chapter, runs):
+    """One row from the runs' stats: each run's last convergence point (else its --ref error and
+    render seconds); the slope is fitted to the best run's RMSE over seconds."""
+    measured = []
+    for run in runs:
+        s = run.stats or {}
+        curve = [p for p in s.get("convergence") or [] if p.get("seconds") and p.get("rmse")]
+        if curve:
+            last = curve[-1]
+            measured.append((run.name, last["rmse"], last["seconds"],
+                             slope([p["seconds"] for p in curve], [p["rmse"] for p in curve])))
+        elif (s.get("error") or {}).get("rmse") and s.get("seconds"):
+            measured.append((run.name, s["error"]["rmse"], s["seconds"], None))
+    ranked = sorted((m for m in measured if efficiency(m[1], m[2])), key=lambda m: -efficiency(m[1], m[2]))
+    if not ranked:
+        return []
+    name, error, seconds, fitted = ranked[0]
+    margin = efficiency(error, seconds) / efficiency(ranked[1][1], ranked[1][2]) if len(ranked) > 1 else None
+    note = "" if fitted is not None else "slope not measured: assumed -0.5"
+    return [SummaryRow("", name, error, seconds, fitted, margin, note)]
+
+
+def chapter_summary(chapter, runs):
+    good = [r for r in runs if not r.error]
+    if not good:
+        return []
+    if chapter.report:
+        module = importlib.import_module(f"report_{chapter.report}")
+        if hasattr(module, "summary"):
+            return module.summary(chapter, good)
+    return generic_summary(chapter, good)
+
+
+def summary_table(chapters_and_runs):
+    """The page's first table: what accuracy costs in time, for every chapter that measured it."""
+    rows = []
+    for chapter, runs in chapters_and_runs:
+        for r in chapter_summary(chapter, runs):
+            rows.append([f'<a href="#{esc(chapter.id)}">{esc(chapter.id)}</a>', esc(r.case),
+                         f"<b>{esc(r.strategy)}</b>", fmt(r.margin, 3), fmt(r.error, 3), fmt(r.seconds, 3),
+                         fmt(r.slope, 3), fmt(r.seconds_to_halve, 3), esc(r.note)])
+    intro = ("<h2>What accuracy costs in time</h2>\n<p>For each chapter and case: the most efficient "
+             "strategy (efficiency = 1 / (error<sup>2</sup> x seconds)), how many times more efficient it "
+             "is than the runner-up, and the seconds it needs to halve its error: 2<sup>1/|slope|</sup> "
+             "times its time, with the slope fitted to its measured error over its cost (4x at the Monte "
+             "Carlo rate -0.5).</p>")
+    if not rows:
+        return intro + '\n<p class="note" id="summary">no chapter measured its error yet</p>'
+    header = ["chapter", "case", "most efficient", "x runner-up", "error", "seconds", "slope",
+              "seconds to halve the error", "note"]
+    return intro + "\n" + table(header, rows, text_columns=(0, 1, 2, 8)).replace("<table>", '<table id="summary">', 1)
+
+
 def chapter_section(chapter, runs, out_dir):
     head = f'<section id="{esc(chapter.id)}">\n<h2>{esc(chapter.title)}</h2>\n<p>{esc(chapter.what)}</p>'
     failed = [r for r in runs if r.error]
@@ -130,7 +232,7 @@ def write_index(chapters_and_runs, out_dir, title="ris: the showcase"):
     sections = [chapter_section(c, runs, out_dir) for c, runs in chapters_and_runs]
     page = (f"<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>{esc(title)}</title>"
             f"<style>{STYLE}</style></head>\n<body>\n<h1>{esc(title)}</h1>\n<nav>{nav}</nav>\n"
-            + "\n".join(sections) + "\n</body></html>\n")
+            + summary_table(chapters_and_runs) + "\n" + "\n".join(sections) + "\n</body></html>\n")
     path = os.path.join(out_dir, "index.html")
     tmp = path + ".tmp"
     with open(tmp, "w", encoding="utf-8") as f:

@@ -14,7 +14,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-from report import esc, fmt, image, table  # noqa: E402
+from report import SummaryRow, esc, fmt, halving_factor, image, slope, table  # noqa: E402
 
 WHAT_TO_LOOK_AT = """
 <p>What to look at. <b>z</b> = (estimate - exact) / std_error stays within a few units: every estimator
@@ -43,15 +43,10 @@ def group(rows):
     return out
 
 
-def slope(xs, ys):
-    """Least-squares slope of log y over log x; None with fewer than two usable points."""
-    pts = [(math.log(x), math.log(y)) for x, y in zip(xs, ys) if x and y and x > 0 and y > 0]
-    if len(pts) < 2:
-        return None
-    mx = sum(p[0] for p in pts) / len(pts)
-    my = sum(p[1] for p in pts) / len(pts)
-    sxx = sum((p[0] - mx) ** 2 for p in pts)
-    return sum((p[0] - mx) * (p[1] - my) for p in pts) / sxx if sxx > 0 else None
+def best_of(last):
+    """The most efficient row among an experiment's rows at its largest sample count, or None."""
+    finite = [r for r in last.values() if r["efficiency"]]
+    return max(finite, key=lambda r: r["efficiency"]) if finite else None
 
 
 def plot_grid(groups, x_key, xlabel, path):
@@ -102,8 +97,7 @@ def section(chapter, runs, out_dir):
     est_rows, eff_rows, eff_classes, cost_rows, cost_classes, summary = [], [], [], [], [], []
     for name, estimators in groups.items():
         last = {est: series[-1] for est, series in estimators.items()}
-        finite = [r for r in last.values() if r["efficiency"]]
-        best = max(finite, key=lambda r: r["efficiency"]) if finite else None
+        best = best_of(last)
         errors = [r["std_error"] for r in last.values() if r["std_error"]]
         target = min(errors) if errors else None
         for est, r in last.items():
@@ -119,7 +113,7 @@ def section(chapter, runs, out_dir):
             series = estimators[est]
             s = slope([x["samples"] for x in series], [x["std_error"] for x in series])
             # Error ~ N^s at a fixed cost per sample: half the error needs 2^(1/|s|) times the samples.
-            factor = 2 ** (1 / -s) if s is not None and s < 0 else None
+            factor = halving_factor(s)
             # ... and reaching the smallest error of the experiment takes (error/target)^(1/|s|).
             to_target = (r["seconds"] * (r["std_error"] / target) ** (1 / -s)
                          if factor and target and r["std_error"] else None)
@@ -153,3 +147,21 @@ def section(chapter, runs, out_dir):
         table(["experiment", "estimator", "what", "efficiency"], summary, text_columns=(0, 1, 2)),
     ]
     return "\n".join(parts)
+
+
+def summary(chapter, runs):
+    """The report's summary rows: per experiment, the most efficient estimator at the largest sample
+    count (as in the efficiency table), its efficiency over the runner-up's, and its slope."""
+    rows = [row for run in runs for row in (run.stats or {}).get("experiments", [])]
+    out = []
+    for name, estimators in group(rows).items():
+        last = {est: series[-1] for est, series in estimators.items()}
+        best = best_of(last)
+        if not best:
+            continue
+        others = [r["efficiency"] for r in last.values() if r is not best and r["efficiency"]]
+        series = estimators[best["estimator"]]
+        out.append(SummaryRow(name, best["estimator"], best["std_error"], best["seconds"],
+                              slope([x["samples"] for x in series], [x["std_error"] for x in series]),
+                              best["efficiency"] / max(others) if others else None, best.get("note", "")))
+    return out
