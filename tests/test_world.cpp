@@ -64,16 +64,16 @@ std::vector<ShapeRef> all_shapes(const Scene& s) {
   return refs;
 }
 
-int material_of(const Scene& s, ShapeRef r) {
+const ShapeBase& base_of(const Scene& s, ShapeRef r) {
   switch (r.kind) {
-    case ShapeRef::Kind::Sphere: return s.spheres[r.index].material;
-    case ShapeRef::Kind::Triangle: return s.triangles[r.index].material;
-    case ShapeRef::Kind::Box: return s.boxes[r.index].material;
-    case ShapeRef::Kind::Disc: return s.discs[r.index].material;
-    case ShapeRef::Kind::Polygon: return s.polygons[r.index].material;
+    case ShapeRef::Kind::Sphere: return s.spheres[r.index];
+    case ShapeRef::Kind::Triangle: return s.triangles[r.index];
+    case ShapeRef::Kind::Box: return s.boxes[r.index];
+    case ShapeRef::Kind::Disc: return s.discs[r.index];
+    case ShapeRef::Kind::Polygon: return s.polygons[r.index];
     case ShapeRef::Kind::Plane: break;
   }
-  return s.planes[r.index].material;
+  return s.planes[r.index];
 }
 
 struct BruteHit {
@@ -81,9 +81,10 @@ struct BruteHit {
   float t = kInfinity;
 };
 
-BruteHit brute_force(const Scene& s, const std::vector<ShapeRef>& refs, const Ray& ray) {
+BruteHit brute_force(const Scene& s, const std::vector<ShapeRef>& refs, const Ray& ray, bool shadow = false) {
   BruteHit best;
   for (ShapeRef r : refs) {
+    if (shadow && base_of(s, r).no_shadow) continue;
     Hit h;
     if (shape_hit(s, r, ray, &h) && h.t < best.t) best = {true, h.t};
   }
@@ -108,11 +109,17 @@ void check_against_brute_force(const Scene& scene, int rays, uint64_t seed) {
       SurfaceHit sh;
       const bool w = world.intersect(ray, &sh);
       const BruteHit b = brute_force(scene, refs, ray);
-      bool ok = w == b.found;
+      // Shadow rays: occluded() against a brute-force search over the shadow-casting shapes, on
+      // the segment to a point short of the closest hit and on the unbounded ray.
+      Ray segment = ray;
+      segment.tmax = b.found ? 0.5f * b.t : 10.0f;
+      const bool shadows_ok = world.occluded(ray) == brute_force(scene, refs, ray, true).found &&
+                              world.occluded(segment) == brute_force(scene, refs, segment, true).found;
+      bool ok = w == b.found && shadows_ok;
       if (ok && w) {
         Hit own;
         ok = close_t(sh.hit.t, b.t) && shape_hit(scene, sh.shape, ray, &own) && close_t(own.t, b.t) &&
-             sh.material == &scene.materials[material_of(scene, sh.shape)] &&
+             sh.material == &scene.materials[base_of(scene, sh.shape).material] &&
              std::isfinite(sh.ns.x + sh.ns.y + sh.ns.z) && glm::dot(sh.ns, sh.hit.ng) >= 0.0f;
       }
       if (!ok) {
@@ -155,6 +162,10 @@ Scene mixed_scene() {
                              glm::scale(Mat4(1.0f), Vec3(2.0f, 0.5f, 1.0f));
   ellipsoid.xform.to_object = glm::inverse(ellipsoid.xform.to_world);
   s.spheres.push_back(ellipsoid);
+  SceneSphere ghost;  // looks_like geometry: seen, casts no shadow (the shadow-only Bvh is built)
+  ghost.geom = Sphere{Vec3(0.5f, 0.5f, -3.0f), 1.2f};
+  ghost.no_shadow = true;
+  s.spheres.push_back(ghost);
   for (int i = 0; i < 200; ++i) {
     SceneTriangle t;
     Vec3 c(10 * rng.next_float() - 5, 10 * rng.next_float() - 5, 10 * rng.next_float() - 5);
@@ -251,6 +262,43 @@ TEST_CASE("mesh normals are interpolated and faced to the geometric normal", "[u
       CHECK(h.front_face == (z == 0.0f));
       CHECK(glm::length(h.ns - expected) < 1e-5f);
     }
+  }
+}
+
+TEST_CASE("mesh normals of transformed and moving triangles turn with them", "[unit]") {
+  Scene s;
+  s.materials = {Material{}};
+  SceneTriangle t;  // in object space: the unit right triangle in z = 0, normals tilted toward +x
+  t.geom = Triangle{Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0)};
+  t.has_normals = true;
+  t.n = {glm::normalize(Vec3(1, 0, 1)), glm::normalize(Vec3(1, 0, 1)), glm::normalize(Vec3(1, 0, 1))};
+  // Placed by a rotation of 90 degrees about y (x -> -z, z -> x) and a translation to z = 5: the
+  // normal (1, 0, 1)/sqrt 2 becomes (1, 0, -1)/sqrt 2.
+  const Mat4 place = glm::translate(Mat4(1.0f), Vec3(0, 0, 5)) * rotation(90.0f, Vec3(0, 1, 0));
+  SceneTriangle fixed = t;
+  fixed.has_xform = true;
+  fixed.xform.to_world = place;
+  fixed.xform.to_object = glm::inverse(place);
+  s.triangles.push_back(fixed);
+  // The same triangle moving: at time tau it is placed by the same rotation, moved up by 2 + 10 tau.
+  SceneTriangle moving = t;
+  moving.motion = 0;
+  s.motions.push_back([place](float tau) { return glm::translate(Mat4(1.0f), Vec3(0, 2.0f + 10.0f * tau, 0)) * place; });
+  s.triangles.push_back(moving);
+  World world(s, 1);
+  const Vec3 expected = glm::normalize(Vec3(1, 0, -1));
+  for (int k = 0; k < 6; ++k) {
+    // The placed triangle spans z in [4, 5], y in [0, 1] at x = 0; rays along x through y = 0.3
+    // (the fixed one) and y = 2.3 + 10 tau (the moving one), z = 4.7.
+    const float tau = 0.2f * (k / 2);
+    const int which = k % 2;
+    const float y = which == 0 ? 0.3f : 2.3f + 10.0f * tau;
+    SurfaceHit h;
+    REQUIRE(world.intersect(Ray{Vec3(-3, y, 4.7f), Vec3(1, 0, 0), kInfinity, tau}, &h));
+    CHECK(h.shape.index == which);
+    CHECK(std::abs(std::abs(h.hit.ng.x) - 1.0f) < 1e-6f);
+    const Vec3 faced = glm::dot(expected, h.hit.ng) < 0.0f ? -expected : expected;
+    CHECK(glm::length(h.ns - faced) < 1e-5f);
   }
 }
 
