@@ -5,10 +5,12 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <string>
 #include <vector>
 
 #include "common/lights.hpp"
 #include "common/rng.hpp"
+#include "common/scene/loader.hpp"
 
 using namespace ris;
 
@@ -495,4 +497,55 @@ TEST_CASE("bad light input gives clear errors", "[unit][ch03]") {
   Lights lp(pl, LightSamplingMode::Area);
   CHECK(lp.empty());
   CHECK(lp.unsampled_emitters() == 1);
+}
+
+TEST_CASE("every scene of the repository gives its lights", "[unit][ch03]") {
+  // The loader's model (ris.inc lights with their geometry, emitters, POV light_sources) turns into
+  // lights in both modes; a RectLight's two triangles and a SphereLight's sphere map to their light.
+  for (const char* name : {"cornell_box", "dof", "furnace", "glass", "glossy", "ize_corner", "motion_blur",
+                           "orthogonal_plates", "smallpt", "soft_shadow", "veach_mis"}) {
+    INFO(name);
+    Scene sc = load_scene(std::string(RIS_SOURCE_DIR) + "/scenes/" + name + ".pov");
+    for (LightSamplingMode mode : kModes) {
+      Lights lights(sc, mode);
+      bool any = !sc.area_lights.empty() || !sc.point_lights.empty() || !sc.pov_lights.empty() || !sc.emitters.empty();
+      CHECK(lights.empty() == !any);
+      CHECK(std::isfinite(lights.total_power()));
+      for (const SceneAreaLight& a : sc.area_lights) {
+        if (a.first < 0) continue;
+        int li = a.kind == SceneAreaLight::Kind::Rect ? lights.light_of({ShapeRef::Kind::Triangle, a.first})
+                                                      : lights.light_of({ShapeRef::Kind::Sphere, a.first});
+        REQUIRE(li >= 0);
+        CHECK(lights.light(li).area_light >= 0);
+        if (a.kind == SceneAreaLight::Kind::Rect)
+          CHECK(lights.light_of({ShapeRef::Kind::Triangle, a.first + 1}) == li);
+      }
+    }
+  }
+}
+
+TEST_CASE("POV area_light jitter is a deterministic function of the sample", "[unit][ch03]") {
+  Scene sc;
+  PovLight p;
+  p.position = Vec3(0, 0, 2);
+  p.area = true;
+  p.axis1 = Vec3(3, 0, 0);
+  p.axis2 = Vec3(0, 3, 0);
+  p.size1 = p.size2 = 4;
+  p.jitter = true;
+  sc.pov_lights.push_back(p);
+  Lights lights(sc, LightSamplingMode::Area);
+  Pcg32 rng(131, 0);
+  for (int k = 0; k < 1000; ++k) {
+    Vec2 u(rng.next_float(), rng.next_float());
+    LightSample a, b;
+    REQUIRE(lights.sample(Vec3(0.0f), Vec3(0, 0, 1), 0.5f, u, &a));
+    REQUIRE(lights.sample(Vec3(0.0f), Vec3(0, 0, 1), 0.5f, u, &b));
+    CHECK(a.p == b.p);
+    // Cell i of 4 spans axis (i +- 0.5)/3 - 0.5: the grid spills half a cell (povray-semantics § 3).
+    int i = std::min(int(u.x * 4), 3);
+    float lo = 3.0f * ((i - 0.5f) / 3.0f - 0.5f), hi = 3.0f * ((i + 0.5f) / 3.0f - 0.5f);
+    CHECK(a.p.x >= lo - 1e-5f);
+    CHECK(a.p.x <= hi + 1e-5f);
+  }
 }
