@@ -55,6 +55,7 @@ class World {
   // Builds the trees (threads = 0: all cores; the trees do not depend on it) and measures the
   // build time. Throws std::invalid_argument for a material or motion index out of range.
   explicit World(const Scene& scene, int threads = 0);
+  World(Scene&&, int = 0) = delete;  // the World refers to the Scene: a temporary would dangle
 
   // The closest hit in (0, ray.tmax) at ray.time.
   bool intersect(const Ray& ray, SurfaceHit* hit) const;

@@ -552,3 +552,22 @@ TEST_CASE("spawned rays never re-hit their own surface in tiny and far enclosure
     for (Enclosure k : {Enclosure::Box, Enclosure::Mesh, Enclosure::Sphere, Enclosure::RotatedBox})
       random_walk(k, c.scale, c.centre, seed++);
 }
+
+TEST_CASE("a light's looks_like shape from SDL is seen but casts no shadow", "[unit]") {
+  const std::string sdl =
+      "#version 3.7;\n"
+      "camera { location <0, 0, -5> look_at <0, 0, 0> }\n"
+      "light_source { <0, 3, 0> color rgb 1\n"
+      "  looks_like { sphere { 0, 0.5 pigment { rgb 1 } finish { emission 1 } } } }\n"
+      "sphere { <0, -3, 0>, 1 pigment { rgb 1 } }\n";
+  Scene s = load_scene_from_string(sdl, "looks_like.pov");
+  World world(s, 1);
+  SurfaceHit h;
+  // Camera-like ray toward the bulb at (0, 3, 0): hits it (radius 0.5, moved with the light).
+  REQUIRE(world.intersect(Ray{Vec3(0, 3, -5), Vec3(0, 0, 1)}, &h));
+  CHECK(h.no_shadow);
+  CHECK(h.hit.t == Approx(4.5f));
+  // A shadow ray through the bulb is not blocked; one through the plain sphere is.
+  CHECK_FALSE(world.occluded(Ray{Vec3(0, 3, -5), Vec3(0, 0, 1), 10.0f}));
+  CHECK(world.occluded(Ray{Vec3(0, -3, -5), Vec3(0, 0, 1), 10.0f}));
+}
