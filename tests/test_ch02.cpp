@@ -156,7 +156,7 @@ TEST_CASE("box-filtered coverage of a slanted edge is the exact area fraction pe
   // (about 40 pixels: a family false-alarm rate near 1e-5); all partial pixels together pass a
   // pooled z-test with the exact variance sum p (1 - p) / N.
   constexpr int kSize = 24;
-  constexpr uint32_t kSpp = 256;
+  constexpr uint32_t kSpp = 1024;
   const Edge edge = slanted_edge();
   Film film(kSize, kSize);
   render_edge(film, edge, FilterKind::Box, SamplerKind::Random, kSpp, 2);
