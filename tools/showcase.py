@@ -92,6 +92,26 @@ CHAPTERS = [
               for stem in sorted(f[:-4] for f in os.listdir(os.path.join(ROOT, "scenes")) if f.endswith(".pov"))
               for aov in (("shaded", "normal") if stem in ("cornell_box", "smallpt") else ("shaded",))],
     ),
+    # ch02: a high-spp reference (Sobol, box filter), then the three samplers at equal spp against it
+    # (each run's convergence gives the RMSE-vs-time plot), and the tent and Gaussian filters. The
+    # reference path is relative to the repository root (run_one's cwd) under `./ris run`'s --out.
+    Chapter(
+        id="ch02_antialiasing",
+        title="Chapter 02: anti-aliasing",
+        what=("The pixel integral: each pixel is the filter-weighted average of the radiance over its "
+              "footprint, estimated with N film positions. Random positions give an RMSE falling as "
+              "N^-1/2; stratified and Sobol positions N^-3/4 at edges. Box, tent and Gaussian filters "
+              "by filter importance sampling (every sample has weight 1). Shading: albedo |cos| only."),
+        runs=([Run("reference", ["--sampler", "sobol", "--spp", "1024", "--size", "160x120", "--seed", "7"],
+                   scene="scenes/cornell_box.pov", images=["exr", "png"])] +
+              [Run(s, ["--sampler", s, "--spp", "64", "--size", "160x120", "--seed", "1",
+                       "--ref", "out/report/ch02_antialiasing/reference.exr"],
+                   scene="scenes/cornell_box.pov", images=["png"])
+               for s in ("random", "stratified", "sobol")] +
+              [Run(f"{f}_sobol", ["--sampler", "sobol", "--filter", f, "--spp", "16", "--size", "160x120"],
+                   scene="scenes/cornell_box.pov", images=["png"])
+               for f in ("tent", "gaussian")]),
+    ),
 ]
 
 
