@@ -17,7 +17,8 @@ double gaussian_mass() { return std::erf(kGaussianRadius / (kGaussianSigma * kSq
 
 // The inverse error function on (-1, 1): Winitzki's closed-form approximation (2008, relative error
 // about 2e-3) refined by Newton's method on erf(y) - z, whose derivative is 2/sqrt(pi) exp(-y^2).
-// The ch02 Gaussian only needs |z| <= erf(3/sqrt 2) = 0.9973, where three steps reach double precision.
+// The ch02 Gaussian only needs |z| <= erf(3/sqrt 2) = 0.9973, where three steps reach double
+// precision.
 double erf_inv(double z) {
   constexpr double a = 0.147;
   const double l = std::log((1.0 - z) * (1.0 + z));
@@ -42,9 +43,12 @@ float sample_tent(float u) {
 
 float filter_radius(FilterKind kind) {
   switch (kind) {
-    case FilterKind::Box: return kBoxRadius;
-    case FilterKind::Tent: return kTentRadius;
-    case FilterKind::Gaussian: return kGaussianRadius;
+    case FilterKind::Box:
+      return kBoxRadius;
+    case FilterKind::Tent:
+      return kTentRadius;
+    case FilterKind::Gaussian:
+      return kGaussianRadius;
   }
   return kBoxRadius;
 }
@@ -52,8 +56,10 @@ float filter_radius(FilterKind kind) {
 double filter_value_1d(FilterKind kind, double x) {
   if (!(std::abs(x) <= filter_radius(kind))) return 0.0;
   switch (kind) {
-    case FilterKind::Box: return 1.0;
-    case FilterKind::Tent: return 1.0 - std::abs(x);
+    case FilterKind::Box:
+      return 1.0;
+    case FilterKind::Tent:
+      return 1.0 - std::abs(x);
     case FilterKind::Gaussian: {
       const double s = kGaussianSigma;
       return std::exp(-x * x / (2 * s * s)) / (s * kSqrt2 * kSqrtPi * gaussian_mass());
@@ -65,8 +71,10 @@ double filter_value_1d(FilterKind kind, double x) {
 float sample_filter_1d(FilterKind kind, float u) {
   const float r = filter_radius(kind);
   switch (kind) {
-    case FilterKind::Box: return u - 0.5f;
-    case FilterKind::Tent: return sample_tent(u);
+    case FilterKind::Box:
+      return u - 0.5f;
+    case FilterKind::Tent:
+      return sample_tent(u);
     case FilterKind::Gaussian: {
       // x = s sqrt 2 erfinv((2u - 1) m): the CDF (1 + erf(x / (s sqrt 2)) / m) / 2 inverted.
       const double x = kGaussianSigma * kSqrt2 * erf_inv((2.0 * u - 1.0) * gaussian_mass());
@@ -80,7 +88,8 @@ float invert_filter_1d(FilterKind kind, float x) {
   const double d = std::clamp(static_cast<double>(x), -static_cast<double>(filter_radius(kind)),
                               static_cast<double>(filter_radius(kind)));
   switch (kind) {
-    case FilterKind::Box: return clamp_u(d + 0.5);
+    case FilterKind::Box:
+      return clamp_u(d + 0.5);
     case FilterKind::Tent:
       return clamp_u(d < 0 ? 0.5 * (1 + d) * (1 + d) : 1 - 0.5 * (1 - d) * (1 - d));
     case FilterKind::Gaussian:
@@ -110,9 +119,12 @@ std::optional<FilterKind> parse_filter_kind(std::string_view name) {
 
 const char* filter_kind_name(FilterKind kind) {
   switch (kind) {
-    case FilterKind::Box: return "box";
-    case FilterKind::Tent: return "tent";
-    case FilterKind::Gaussian: return "gaussian";
+    case FilterKind::Box:
+      return "box";
+    case FilterKind::Tent:
+      return "tent";
+    case FilterKind::Gaussian:
+      return "gaussian";
   }
   return "box";
 }

@@ -52,7 +52,8 @@ Vec2 invert_filter(FilterKind kind, Vec2 offset);
 // The FIS film position of a pixel sample of pixel (px, py): the pixel centre plus an offset
 // distributed by the filter (pixel (0,0) covers [0,1)^2; centres at +0.5). Its weight is 1.
 inline Vec2 filter_film_position(FilterKind kind, int px, int py, Vec2 u) {
-  return Vec2(static_cast<float>(px) + 0.5f, static_cast<float>(py) + 0.5f) + sample_filter(kind, u);
+  return Vec2(static_cast<float>(px) + 0.5f, static_cast<float>(py) + 0.5f) +
+         sample_filter(kind, u);
 }
 
 // "box" | "tent" | "gaussian" (the ch02 --filter names); nullopt otherwise.

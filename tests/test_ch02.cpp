@@ -1,10 +1,10 @@
 // Chapter 02, anti-aliasing: the pixel integral of a slanted edge against its exact area fraction,
-// tent and Gaussian coverage of a straight edge against the filters' CDFs, the measured error-vs-spp
-// slopes of the three samplers, determinism over threads, and the binary's command line.
-#include <catch2/catch.hpp>
-
+// tent and Gaussian coverage of a straight edge against the filters' CDFs, the measured
+// error-vs-spp slopes of the three samplers, determinism over threads, and the binary's command
+// line.
 #include <sys/wait.h>
 
+#include <catch2/catch.hpp>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -188,7 +188,8 @@ TEST_CASE("box-filtered coverage of a slanted edge is the exact area fraction pe
   CHECK(std::abs(pooled_diff) / std::sqrt(pooled_var) < 5);
 }
 
-TEST_CASE("stratified coverage of a slanted edge is within its deterministic bound", "[analytic][ch02]") {
+TEST_CASE("stratified coverage of a slanted edge is within its deterministic bound",
+          "[analytic][ch02]") {
   // With a x b jittered strata, only strata the edge crosses can be wrong, each by at most 1/N, and
   // a line crosses at most a + b - 1 of them: |estimate - p| <= (a + b - 1) / N, for every seed.
   constexpr int kSize = 24;
@@ -196,7 +197,9 @@ TEST_CASE("stratified coverage of a slanted edge is within its deterministic bou
   const Edge edge = slanted_edge();
   Film film(kSize, kSize);
   render_edge(film, edge, FilterKind::Box, SamplerKind::Stratified, kSpp, 2);
-  const double bound = (32 + 32 - 1) / static_cast<double>(kSpp);
+  const Sampler grid(SamplerKind::Stratified, kSpp, 1);
+  REQUIRE(grid.strata_x() * grid.strata_y() == kSpp);
+  const double bound = (grid.strata_x() + grid.strata_y() - 1) / static_cast<double>(kSpp);
   double max_err = 0;
   for (int y = 0; y < kSize; ++y)
     for (int x = 0; x < kSize; ++x) {
@@ -210,8 +213,9 @@ TEST_CASE("stratified coverage of a slanted edge is within its deterministic bou
 
 TEST_CASE("tent and Gaussian coverage of a straight edge is the filter's CDF", "[analytic][ch02]") {
   // Edge x < c: pixel i's filtered coverage is P(i + 1/2 + d < c) = F(c - i - 1/2), F the 1D CDF of
-  // the filter (tent: (1 + t)^2 / 2 below 0; Gaussian: (1 + erf(t / (s sqrt 2)) / erf(3 / sqrt 2)) / 2).
-  // One z-test per pixel column with the exact Bernoulli variance, pooled over the column's rows.
+  // the filter (tent: (1 + t)^2 / 2 below 0; Gaussian: (1 + erf(t / (s sqrt 2)) / erf(3 / sqrt 2))
+  // / 2). One z-test per pixel column with the exact Bernoulli variance, pooled over the column's
+  // rows.
   constexpr int kW = 8, kH = 16;
   constexpr uint32_t kSpp = 64;
   const double c = 3.8;
@@ -223,7 +227,8 @@ TEST_CASE("tent and Gaussian coverage of a straight edge is the filter's CDF", "
   auto gaussian_cdf = [](double t) {
     if (t <= -kGaussianRadius) return 0.0;
     if (t >= kGaussianRadius) return 1.0;
-    return 0.5 * (1 + std::erf(t / (kGaussianSigma * std::sqrt(2.0))) / std::erf(3 / std::sqrt(2.0)));
+    return 0.5 *
+           (1 + std::erf(t / (kGaussianSigma * std::sqrt(2.0))) / std::erf(3 / std::sqrt(2.0)));
   };
   for (FilterKind kind : {FilterKind::Tent, FilterKind::Gaussian}) {
     Film film(kW, kH);
@@ -245,29 +250,30 @@ TEST_CASE("tent and Gaussian coverage of a straight edge is the filter's CDF", "
 
 TEST_CASE("stratified and Sobol errors fall faster than random on an edge", "[analytic][ch02]") {
   // RMSE over random edges through one pixel at 16 .. 1024 spp. Random samples: RMSE =
-  // sqrt(E[p (1 - p)] / N) exactly, slope -1/2. Jittered strata and scrambled (0,2)-nets on an edge:
-  // O(N^-3/4) (Mitchell 1996). Tolerances: 5 standard errors of the measured slopes.
+  // sqrt(E[p (1 - p)] / N) exactly, slope -1/2. Jittered strata and scrambled (0,2)-nets on an
+  // edge: O(N^-3/4) (Mitchell 1996). Tolerances: 5 standard errors of the measured slopes.
   const std::vector<double> spps = {16, 64, 256, 1024};
   const SlopeEstimate random = measure_slope(SamplerKind::Random, spps);
   const SlopeEstimate stratified = measure_slope(SamplerKind::Stratified, spps);
   const SlopeEstimate sobol = measure_slope(SamplerKind::Sobol, spps);
-  INFO("random " << random.slope << " +- " << random.standard_error << ", stratified " << stratified.slope
-                 << " +- " << stratified.standard_error << ", sobol " << sobol.slope << " +- "
-                 << sobol.standard_error);
+  INFO("random " << random.slope << " +- " << random.standard_error << ", stratified "
+                 << stratified.slope << " +- " << stratified.standard_error << ", sobol "
+                 << sobol.slope << " +- " << sobol.standard_error);
   CHECK(std::abs(random.slope + 0.5) < 5 * random.standard_error);
   for (const SlopeEstimate& s : {stratified, sobol}) {
     CHECK(std::abs(s.slope + 0.75) < 5 * s.standard_error);
     const double se_diff = std::hypot(s.standard_error, random.standard_error);
     CHECK(random.slope - s.slope > 5 * se_diff);
   }
-  WARN("measured slopes: " << "random " << random.slope << " +- " << random.standard_error << ", stratified "
-                           << stratified.slope << " +- " << stratified.standard_error << ", sobol "
-                           << sobol.slope << " +- " << sobol.standard_error);
+  WARN("measured slopes: "
+       << "random " << random.slope << " +- " << random.standard_error << ", stratified "
+       << stratified.slope << " +- " << stratified.standard_error << ", sobol " << sobol.slope
+       << " +- " << sobol.standard_error);
 }
 
 TEST_CASE("ch02 images are bit-identical for 1 and 2 threads", "[analytic][ch02]") {
-  // A scene built in code (a sphere in front of a wall, both Lambertian) and the 2D edge, with every
-  // filter and sampler: the image is a pure function of (scene, options, seed).
+  // A scene built in code (a sphere in front of a wall, both Lambertian) and the 2D edge, with
+  // every filter and sampler: the image is a pure function of (scene, options, seed).
   Scene scene;
   Material grey, red;
   grey.albedo = Rgb(0.5f);
@@ -280,7 +286,8 @@ TEST_CASE("ch02 images are bit-identical for 1 and 2 threads", "[analytic][ch02]
   wall.geom = Sphere{Vec3(0, 0, 1000), 990.0f};
   wall.material = 1;
   scene.spheres = {sphere, wall};
-  scene.camera = make_look_at_camera(Vec3(0.0f), Vec3(0, 0, 1), Vec3(0, 1, 0), 40.0f, 40.0f / 30.0f);
+  scene.camera =
+      make_look_at_camera(Vec3(0.0f), Vec3(0, 0, 1), Vec3(0, 1, 0), 40.0f, 40.0f / 30.0f);
   const World world(scene, 2);
   for (FilterKind filter : {FilterKind::Box, FilterKind::Tent, FilterKind::Gaussian})
     for (SamplerKind sampler : {SamplerKind::Random, SamplerKind::Stratified, SamplerKind::Sobol}) {
@@ -315,19 +322,22 @@ TEST_CASE("ch02 images are bit-identical for 1 and 2 threads", "[analytic][ch02]
       bool edge_identical = true;
       for (int y = 0; y < 24; ++y)
         for (int x = 0; x < 24; ++x)
-          edge_identical = edge_identical && one.pixel(x, y).stats.mean == two.pixel(x, y).stats.mean;
+          edge_identical =
+              edge_identical && one.pixel(x, y).stats.mean == two.pixel(x, y).stats.mean;
       CHECK(edge_identical);
     }
 }
 
-TEST_CASE("the ch02 binary writes its strategy and rejects a bad command line", "[analytic][ch02]") {
+TEST_CASE("the ch02 binary writes its strategy and rejects a bad command line",
+          "[analytic][ch02]") {
   const std::filesystem::path dir = std::filesystem::path(RIS_TEST_OUTPUT_DIR) / "ch02";
   std::filesystem::create_directories(dir);
   const std::string scene = std::string(RIS_SOURCE_DIR) + "/scenes/cornell_box.pov";
   const std::string stats = (dir / "tent_sobol.json").string();
   const std::string png = (dir / "tent_sobol.png").string();
   std::filesystem::remove(stats);
-  REQUIRE(run(bin("ch02_antialiasing") + " --sampler sobol --filter tent --spp 4 --size 32x24 --threads 2 --quiet" +
+  REQUIRE(run(bin("ch02_antialiasing") +
+              " --sampler sobol --filter tent --spp 4 --size 32x24 --threads 2 --quiet" +
               " --stats " + stats + " --out " + png + " " + scene) == 0);
   std::ifstream in(stats);
   std::stringstream text;

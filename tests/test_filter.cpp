@@ -2,7 +2,6 @@
 // warp passes chi-square against its own density and round-trips, and the tent (the ch02 exercise)
 // hits its inverse CDF's closed-form values.
 #include <catch2/catch.hpp>
-
 #include <cmath>
 
 #include "common/filter.hpp"
@@ -44,7 +43,8 @@ test::Chi2Result filter_chi2(FilterKind kind, int num_tests) {
   o.num_tests = num_tests;
   const double r = filter_radius(kind);
   return test::chi2_test(
-      o, test::Chi2Rect{-r, r, -r, r}, [&](Vec2 u) -> std::optional<Vec2> { return sample_filter(kind, u); },
+      o, test::Chi2Rect{-r, r, -r, r},
+      [&](Vec2 u) -> std::optional<Vec2> { return sample_filter(kind, u); },
       [&](double x, double y) { return filter_value_1d(kind, x) * filter_value_1d(kind, y); });
 }
 
@@ -81,7 +81,8 @@ TEST_CASE("filters integrate to one with the closed-form second moment", "[unit]
   }
   CHECK(simpson_moment(FilterKind::Box, 2) == Approx(1.0 / 12).margin(1e-10));
   CHECK(simpson_moment(FilterKind::Tent, 2) == Approx(1.0 / 6).margin(1e-10));
-  CHECK(simpson_moment(FilterKind::Gaussian, 2) == Approx(gaussian_variance_closed_form()).margin(1e-10));
+  CHECK(simpson_moment(FilterKind::Gaussian, 2) ==
+        Approx(gaussian_variance_closed_form()).margin(1e-10));
   CHECK(gaussian_variance_closed_form() == Approx(0.243334).margin(1e-6));
 }
 

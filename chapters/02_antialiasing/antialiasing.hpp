@@ -24,8 +24,9 @@
 // What the camera ray shows is kept trivial, because this chapter is about the pixel integral and
 // not about light: L = rho |cos theta| + Le at the first hit (chapter 01's eye light for Lambertian
 // albedo rho; theta between the shading normal and the ray, so that boxes stand out from the walls
-// behind them), black where the ray misses. Mirrors and glass show only their diffuse albedo. The camera is the pinhole at shutter time 0 (no lens, no time sample: depth of
-// field and motion blur are chapters 05 and 06).
+// behind them), black where the ray misses. Mirrors and glass show only their diffuse albedo. The
+// camera is the pinhole at shutter time 0 (no lens, no time sample: depth of field and motion blur
+// are chapters 05 and 06).
 #pragma once
 
 #include <cmath>

@@ -18,7 +18,9 @@ int main(int argc, char** argv) {
   return ris::guarded_main(program, [&] {
     ris::RenderOptions opt;
     std::string sampler_name = "random", filter_name = "box";
-    ris::Cli cli(program, "Anti-aliasing: the pixel integral with random, stratified or Sobol samples and a pixel filter.");
+    ris::Cli cli(program,
+                 "Anti-aliasing: the pixel integral with random, stratified or Sobol samples and a "
+                 "pixel filter.");
     cli.add_choice("sampler", {"random", "stratified", "sobol"}, &sampler_name,
                    "where the film positions go (default random)");
     cli.add_choice("filter", {"box", "tent", "gaussian"}, &filter_name,
@@ -49,7 +51,8 @@ int main(int argc, char** argv) {
     const ris::FilterKind filter = *ris::parse_filter_kind(filter_name);
     const ris::SamplerKind sampler = *ris::parse_sampler_kind(sampler_name);
     const ris::ch02::SceneAntialiaser antialiaser{
-        ris::ch02::SceneRadiance{world, ris::ch02::pinhole(scene.camera), opt.width, opt.height}, filter};
+        ris::ch02::SceneRadiance{world, ris::ch02::pinhole(scene.camera), opt.width, opt.height},
+        filter};
     ris::install_interrupt_handler();
     ris::RenderSettings rs = ris::render_settings(opt, sampler);
     rs.reference = ref ? &*ref : nullptr;
