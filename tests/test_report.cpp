@@ -1,11 +1,11 @@
-// The showcase report in a real browser (issue 9): tools/report.py writes a page from a tiny fixture
-// of runs, and tools/check_report.py loads it in headless Chromium. A good fixture passes and carries
-// the "what accuracy costs in time" summary with the numbers worked out below; a fixture whose image
-// was deleted after the page was written, or whose section id is not chNN_name, must fail.
-#include <catch2/catch.hpp>
-
+// The showcase report in a real browser (issue 9): tools/report.py writes a page from a tiny
+// fixture of runs, and tools/check_report.py loads it in headless Chromium. A good fixture passes
+// and carries the "what accuracy costs in time" summary with the numbers worked out below; a
+// fixture whose image was deleted after the page was written, or whose section id is not chNN_name,
+// must fail.
 #include <sys/wait.h>
 
+#include <catch2/catch.hpp>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -18,8 +18,8 @@ namespace {
 
 // Two runs of one rendering chapter, each with a PNG and a convergence curve. Efficiency =
 // 1/(rmse^2 seconds) at the last point: run "area" 1/(0.1^2 x 1) = 100, run "solid-angle"
-// 1/(0.05^2 x 2) = 200, so solid-angle wins by 2x; its curve falls from 0.1 at 0.5 s to 0.05 at 2 s,
-// slope -0.5, so halving its error takes 2^2 = 4 times its 2 s: 8 s.
+// 1/(0.05^2 x 2) = 200, so solid-angle wins by 2x; its curve falls from 0.1 at 0.5 s to 0.05 at 2
+// s, slope -0.5, so halving its error takes 2^2 = 4 times its 2 s: 8 s.
 constexpr const char* kFixture = R"PY(
 import os, sys
 sys.path.insert(0, os.path.join(sys.argv[1], "tools"))
@@ -37,7 +37,8 @@ for i, (name, pts) in enumerate(curves.items()):
     plt.imsave(png, np.full((12, 16, 3), 0.3 + 0.4 * i))
     stats = {"spp": 4, "seconds": pts[-1][0], "effects": ["area_lights"], "nonfinite_samples": 0,
              "error": {"rmse": pts[-1][1]},
-             "convergence": [{"spp": 1 << k, "seconds": t, "rmse": e} for k, (t, e) in enumerate(pts)]}
+             "convergence": [{"spp": 1 << k, "seconds": t, "rmse": e}
+                             for k, (t, e) in enumerate(pts)]}
     runs.append(showcase.RunResult(name, "scenes/fixture.pov", stats=stats, images=[png]))
 chapter = showcase.Chapter(id=chapter_id, title="fixture", what="a fixture of two runs", runs=[])
 print(report.write_index([(chapter, runs)], out))
@@ -69,15 +70,16 @@ std::string read_file(const fs::path& path) {
 
 std::string python() { return fs::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3"; }
 
-// Writes the fixture page into a fresh directory RIS_TEST_OUTPUT_DIR/name and returns that directory.
+// Writes the fixture page into a fresh directory RIS_TEST_OUTPUT_DIR/name and returns that
+// directory.
 fs::path make_fixture(const std::string& name, const std::string& chapter_id) {
   const fs::path dir = fs::path(RIS_TEST_OUTPUT_DIR) / name;
   fs::remove_all(dir);
   fs::create_directories(dir);
   const fs::path script = dir / "fixture.py";
   std::ofstream(script) << kFixture;
-  const Result r = run(python() + " '" + script.string() + "' '" + RIS_SOURCE_DIR + "' '" + dir.string() +
-                           "' " + chapter_id,
+  const Result r = run(python() + " '" + script.string() + "' '" + RIS_SOURCE_DIR + "' '" +
+                           dir.string() + "' " + chapter_id,
                        dir / "fixture.log");
   INFO(r.output);
   REQUIRE(r.status == 0);
@@ -87,8 +89,8 @@ fs::path make_fixture(const std::string& name, const std::string& chapter_id) {
 
 Result check_report(const fs::path& dir) {
   REQUIRE(fs::exists("/usr/bin/chromium"));  // ./ris test installs Debian's chromium
-  return run(python() + " '" + RIS_SOURCE_DIR + "/tools/check_report.py' '" + (dir / "index.html").string() +
-                 "'",
+  return run(python() + " '" + RIS_SOURCE_DIR + "/tools/check_report.py' '" +
+                 (dir / "index.html").string() + "'",
              dir / "check.log");
 }
 
@@ -97,9 +99,12 @@ Result check_report(const fs::path& dir) {
 TEST_CASE("report fixture loads in Chromium with every image and the summary", "[report][unit]") {
   const fs::path dir = make_fixture("report_good", "ch03_area_lights");
   const std::string page = read_file(dir / "index.html");
-  // The summary row: best strategy, 2x the runner-up, error 0.05 in 2 s, slope -0.5, 8 s to halve.
-  CHECK(page.find("<b>solid-angle</b></td><td>2</td><td>0.05</td><td>2</td><td>-0.5</td><td>8</td>") !=
-        std::string::npos);
+  // The summary row (one scene): best strategy, 2x the runner-up, error 0.05 in 2 s, slope -0.5,
+  // so 8 s to halve the error.
+  const std::string row =
+      "fixture</td><td class=\"text\"><b>solid-angle</b></td>"
+      "<td>2</td><td>0.05</td><td>2</td><td>-0.5</td><td>8</td>";
+  CHECK(page.find(row) != std::string::npos);
   fs::remove(dir / "screenshot.png");
   const Result r = check_report(dir);
   INFO(r.output);

@@ -1,11 +1,10 @@
 // The Marp decks in slides/ read on their own (issue 9): every image a deck shows (`![...](path)`,
-// Marp's `![bg ...](path)` and `url(...)` in directives) is a file of the repository relative to the
-// deck, outside the generated out/ and build directories, and every source path the text names
-// (common/..., chapters/..., tests/..., tools/..., scenes/...) exists, so a formula's pointer to the
-// function that implements it cannot go stale. The checker is tested on a broken deck first.
-#include <catch2/catch.hpp>
-
+// Marp's `![bg ...](path)` and `url(...)` in directives) is a file of the repository relative to
+// the deck, outside the generated out/ and build directories, and every source path the text names
+// (common/..., chapters/..., tests/..., tools/..., scenes/...) exists, so a formula's pointer to
+// the function that implements it cannot go stale. The checker is tested on a broken deck first.
 #include <algorithm>
+#include <catch2/catch.hpp>
 #include <cctype>
 #include <filesystem>
 #include <fstream>
@@ -25,7 +24,8 @@ std::vector<std::string> deck_images(const std::string& text) {
   static const std::regex image(R"(!\[[^\]]*\]\(\s*<?([^)\s>]+)>?[^)]*\))");
   static const std::regex url(R"(url\(\s*['"]?([^'")\s]+)['"]?\s*\))");
   for (const auto* re : {&image, &url}) {
-    for (std::sregex_iterator it(text.begin(), text.end(), *re), end; it != end; ++it) out.push_back((*it)[1]);
+    for (std::sregex_iterator it(text.begin(), text.end(), *re), end; it != end; ++it)
+      out.push_back((*it)[1]);
   }
   return out;
 }
@@ -34,7 +34,8 @@ std::vector<std::string> deck_images(const std::string& text) {
 // '.' or ',' ends the sentence, not the path. "../common/x" and "build/bin/..." are not matched.
 std::vector<std::string> deck_source_paths(const std::string& text) {
   std::vector<std::string> out;
-  static const std::regex path(R"((^|[^A-Za-z0-9_./-])((common|chapters|tests|tools|scenes)/[A-Za-z0-9_./-]*))");
+  static const std::regex path(
+      R"((^|[^A-Za-z0-9_./-])((common|chapters|tests|tools|scenes)/[A-Za-z0-9_./-]*))");
   for (std::sregex_iterator it(text.begin(), text.end(), path), end; it != end; ++it) {
     std::string p = (*it)[2];
     while (!p.empty() && (p.back() == '.' || p.back() == ',')) p.pop_back();
@@ -43,8 +44,10 @@ std::vector<std::string> deck_source_paths(const std::string& text) {
   return out;
 }
 
-// What is wrong with a deck at deck_path (inside root) whose text is `text`; empty when all is well.
-std::vector<std::string> deck_problems(const fs::path& root, const fs::path& deck_path, const std::string& text) {
+// What is wrong with a deck at deck_path (inside root) whose text is `text`; empty when all is
+// well.
+std::vector<std::string> deck_problems(const fs::path& root, const fs::path& deck_path,
+                                       const std::string& text) {
   std::vector<std::string> problems;
   const fs::path root_abs = fs::weakly_canonical(root);
   for (const std::string& target : deck_images(text)) {
@@ -85,7 +88,8 @@ std::vector<fs::path> decks(const fs::path& slides) {
   std::vector<fs::path> out;
   for (const auto& e : fs::directory_iterator(slides)) {
     const std::string name = e.path().filename().string();
-    if (e.is_regular_file() && e.path().extension() == ".md" && !name.empty() && std::isdigit(name[0])) {
+    if (e.is_regular_file() && e.path().extension() == ".md" && !name.empty() &&
+        std::isdigit(name[0])) {
       out.push_back(e.path());
     }
   }
@@ -107,13 +111,15 @@ TEST_CASE("the deck checker finds missing figures and stale source paths", "[uni
   const auto problems = deck_problems(root, deck, broken);
   INFO(joined(problems));
   REQUIRE(problems.size() == 5);
-  CHECK(problems[0] == "image figures/no_such_figure.png does not exist (slides/figures/no_such_figure.png)");
+  CHECK(problems[0] ==
+        "image figures/no_such_figure.png does not exist (slides/figures/no_such_figure.png)");
   CHECK(problems[1].find("is generated output") != std::string::npos);
   CHECK(problems[2].find("remote image") != std::string::npos);
   CHECK(problems[3].find("missing_background.png does not exist") != std::string::npos);
   CHECK(problems[4] == "source path common/no_such_file.hpp does not exist");
   // The same text with existing targets is clean; a title after the path is not part of it.
-  const std::string good = "![w:300](figures/ch01_cornell_area_64spp.png \"64 spp\")\ncommon/camera.cpp, tests/.\n";
+  const std::string good =
+      "![w:300](figures/ch01_cornell_area_64spp.png \"64 spp\")\ncommon/camera.cpp, tests/.\n";
   CHECK(deck_problems(root, deck, good).empty());
 }
 

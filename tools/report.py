@@ -122,14 +122,14 @@ class SummaryRow:
     strategy: str                   # the most efficient strategy (run or estimator name)
     error: float                    # its error: RMSE (renders) or standard error (estimators)
     seconds: float                  # the time it took for that error
-    slope: float = None             # fitted d log(error) / d log(cost); None when not measured
+    slope: float = None             # d log(error) / d log(cost), fitted; None: no time to halve
     margin: float = None            # its efficiency over the runner-up's; None without one
     note: str = ""
 
     @property
     def seconds_to_halve(self):
         """Error ~ cost^slope: half the error costs 2^(1/|slope|) times the time (4x at -0.5)."""
-        factor = halving_factor(self.slope if self.slope is not None else -0.5)
+        factor = halving_factor(self.slope)
         return self.seconds * factor if factor else None
 
 
@@ -155,25 +155,34 @@ def efficiency(error, seconds):
 
 
 def generic_summary(chapter, runs):
-    """One row from the runs' stats: each run's last convergence point (else its --ref error and
-    render seconds); the slope is fitted to the best run's RMSE over seconds."""
-    measured = []
+    """One row per scene from the runs' stats (strategies are compared on the same scene only): each
+    run's last convergence point, else its --ref error and render seconds; the slope is fitted to
+    the best run's RMSE over seconds."""
+    by_scene = {}
     for run in runs:
         s = run.stats or {}
         curve = [p for p in s.get("convergence") or [] if p.get("seconds") and p.get("rmse")]
         if curve:
-            last = curve[-1]
-            measured.append((run.name, last["rmse"], last["seconds"],
-                             slope([p["seconds"] for p in curve], [p["rmse"] for p in curve])))
+            m = (run.name, curve[-1]["rmse"], curve[-1]["seconds"],
+                 slope([p["seconds"] for p in curve], [p["rmse"] for p in curve]))
         elif (s.get("error") or {}).get("rmse") and s.get("seconds"):
-            measured.append((run.name, s["error"]["rmse"], s["seconds"], None))
-    ranked = sorted((m for m in measured if efficiency(m[1], m[2])), key=lambda m: -efficiency(m[1], m[2]))
-    if not ranked:
-        return []
-    name, error, seconds, fitted = ranked[0]
-    margin = efficiency(error, seconds) / efficiency(ranked[1][1], ranked[1][2]) if len(ranked) > 1 else None
-    note = "" if fitted is not None else "slope not measured: assumed -0.5"
-    return [SummaryRow("", name, error, seconds, fitted, margin, note)]
+            m = (run.name, s["error"]["rmse"], s["seconds"], None)
+        else:
+            continue
+        by_scene.setdefault(run.scene, []).append(m)
+    rows = []
+    for scene, measured in by_scene.items():
+        ranked = sorted((m for m in measured if efficiency(m[1], m[2])), key=lambda m: -efficiency(m[1], m[2]))
+        if not ranked:
+            continue
+        name, error, seconds, fitted = ranked[0]
+        margin = efficiency(error, seconds) / efficiency(ranked[1][1], ranked[1][2]) if len(ranked) > 1 else None
+        case = os.path.splitext(os.path.basename(scene))[0] if scene else ""
+        if fitted is None:
+            rows.append(SummaryRow(case, name, error, seconds, -0.5, margin, "one measurement: slope -0.5 assumed"))
+        else:
+            rows.append(SummaryRow(case, name, error, seconds, fitted, margin))
+    return rows
 
 
 def chapter_summary(chapter, runs):
