@@ -88,7 +88,8 @@ fs::path make_fixture(const std::string& name, const std::string& chapter_id) {
 }
 
 Result check_report(const fs::path& dir) {
-  REQUIRE(fs::exists("/usr/bin/chromium"));  // ./ris test installs Debian's chromium
+  INFO("needs Debian's chromium (./ris test installs it: PKGS_TEST)");
+  REQUIRE(fs::exists("/usr/bin/chromium"));
   return run(python() + " '" + RIS_SOURCE_DIR + "/tools/check_report.py' '" +
                  (dir / "index.html").string() + "'",
              dir / "check.log");

@@ -19,6 +19,7 @@ import argparse
 import html.parser
 import json
 import os
+import pathlib
 import re
 import shutil
 import subprocess
@@ -46,7 +47,8 @@ window.addEventListener("load", function () {
 
 FLAGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
          "--disable-background-networking", "--disable-component-update", "--disable-sync",
-         "--hide-scrollbars", "--allow-file-access-from-files", "--virtual-time-budget=10000"]
+         "--disable-dev-shm-usage", "--hide-scrollbars", "--allow-file-access-from-files",
+         "--virtual-time-budget=10000"]
 
 
 class PageParser(html.parser.HTMLParser):
@@ -105,7 +107,7 @@ def check_images(exe, page, text, profile):
     try:
         with os.fdopen(fd, "w", encoding="utf-8") as f:
             f.write(probed)
-        proc = chromium(exe, profile, ["--dump-dom"], "file://" + copy)
+        proc = chromium(exe, profile, ["--dump-dom"], pathlib.Path(copy).as_uri())
     finally:
         os.remove(copy)
     dom = parse(proc.stdout)
@@ -166,7 +168,7 @@ def main():
         if os.path.exists(shot):
             os.remove(shot)
         proc = chromium(exe, profile, [f"--screenshot={shot}", f"--window-size={args.window}"],
-                        "file://" + page)
+                        pathlib.Path(page).as_uri())
         if not os.path.exists(shot) or os.path.getsize(shot) == 0:
             failures.append(f"no screenshot written (exit status {proc.returncode})")
         else:
