@@ -1,0 +1,91 @@
+// thin_lens: chapter 05's idea in one header. A camera with an aperture integrates over its lens.
+//
+// The measuring equation (seed slides, "thin lens") gains a dimension: pixel j measures
+//     I_j = integral over the film and the lens of  W(x - c_j) L(x, l) dx dl / A_lens,
+// where L(x, l) is the radiance along the ray from lens point l towards the point the pinhole ray
+// through film position x meets on the plane of focus (pbrt-v4 cameras.cpp, "Modify ray for depth
+// of field"; Cook, Porter and Carpenter 1984, distribution ray tracing). The lens point is uniform
+// on a disc of radius r = aperture / 4 (POV-Ray's `aperture` a, measured: DESIGN.md), drawn with the
+// concentric map of Shirley and Chiu 1997 from the sampler's Lens dimension.
+//
+// What it does to the image (references/analytic-oracles.md § A.7): every point of the plane of
+// focus, at distance f_d = |focal_point - location| along the view direction, is sharp (all lens
+// rays through it come from one film point). A point at depth z spreads into a uniform disc, the
+// circle of confusion, of radius
+//     R = r |z - f_d| / (z f_d)                        in film units (image plane at distance 1),
+//     R_px = R (H / 2) / tan(fov_y / 2)                in pixels,
+// and keeps its flux: the lens only redistributes the light of the point over the disc.
+//
+// The pixel filter is chapter 02's (filter importance sampling, weight 1 per sample). Shading is
+// kept trivial so the image is about the lens: L = rho |cos theta| + Le at the first hit, black on a
+// miss (chapter 02's eye light). Light transport arrives in chapters 03 and 10.
+//
+// Simulate only what the scene asks for: without an aperture (or with `aperture 0`) the lens
+// dimension is never drawn and the ray is the pinhole ray, bit for bit.
+#pragma once
+
+#include <cmath>
+
+#include "common/camera.hpp"
+#include "common/filter.hpp"
+#include "common/render.hpp"
+#include "common/sampler.hpp"
+#include "common/world.hpp"
+
+namespace ris::ch05 {
+
+// The thin-lens camera ray through film position film_pos (continuous pixel coordinates) from lens
+// sample lens_u in [0,1)^2. Without a lens: the pinhole ray (lens_u ignored).
+inline Ray thin_lens_ray(const CameraDesc& cam, int width, int height, Vec2 film_pos, Vec2 lens_u) {
+  if (!cam.has_lens()) return generate_ray(cam, width, height, film_pos, Vec2(0.0f), 0.0f);
+  Ray ray;
+  // BEGIN EXERCISE thin_lens_ray
+  // The pinhole ray d (through the lens centre) meets the plane of focus, perpendicular to the view
+  // direction D at distance f_d, at p_focus = location + d f_d / (d . D/|D|). The ray from the lens
+  // point l to p_focus sees p_focus whatever l is: the plane of focus is sharp.
+  const Vec3 d = film_direction(cam, width, height, film_pos);
+  const Vec3 view = glm::normalize(cam.direction);
+  const Vec3 p_focus = cam.location + d * (cam.focal_distance / glm::dot(d, view));
+  const Vec3 lens = lens_point(cam, lens_u);
+  ray.origin = lens;
+  ray.dir = glm::normalize(p_focus - lens);
+  // END EXERCISE
+  return ray;
+}
+
+// What a camera ray (unit direction dir) sees: rho |cos theta| plus the emission on the side the
+// surface emits from.
+inline Rgb eye_light_radiance(const SurfaceHit& h, const Vec3& dir) {
+  const Material& m = *h.material;
+  const Rgb le = (m.is_emitter() && (h.front_face || !m.one_sided)) ? m.emission : Rgb(0.0f);
+  return le + m.albedo * std::abs(glm::dot(h.ns, dir));
+}
+
+// L(x, l) of the scene, given the film position; draws the lens sample only when the camera has a
+// lens. Tests call it with their own film positions.
+struct LensRadiance {
+  const World& world;
+  CameraDesc camera;
+  int width = 0, height = 0;
+
+  Rgb operator()(Vec2 film_pos, ThreadContext& ctx) const {
+    const Vec2 lens_u = camera.has_lens() ? ctx.sampler.get_2d(SampleUse::Lens) : Vec2(0.0f);
+    const Ray ray = thin_lens_ray(camera, width, height, film_pos, lens_u);
+    ++ctx.rays;
+    SurfaceHit hit;
+    if (!world.intersect(ray, &hit)) return Rgb(0.0f);
+    return eye_light_radiance(hit, ray.dir);
+  }
+};
+
+// One sample of pixel (px, py): a film position from the filter (Pixel dimension), then the lens.
+struct DepthOfField {
+  LensRadiance radiance;
+  FilterKind filter = FilterKind::Box;
+
+  Rgb operator()(int px, int py, ThreadContext& ctx) const {
+    return radiance(filter_film_position(filter, px, py, ctx.sampler.get_2d(SampleUse::Pixel)), ctx);
+  }
+};
+
+}  // namespace ris::ch05

@@ -1,0 +1,87 @@
+// shutter: chapter 06's idea in one header. A camera with a shutter integrates over time.
+//
+// The measuring equation (seed slides, "shutter") gains the time dimension: with the shutter open
+// over [0, 1] (POV-Ray's `clock`, DESIGN.md "Motion"), pixel j measures
+//     I_j = integral over [0, 1] and the film (and the lens) of  W(x - c_j) L(x, l, t) dx dl dt,
+// L(x, l, t) being the radiance the camera ray of time t sees in the scene as it is at time t (Cook,
+// Porter and Carpenter 1984, distribution ray tracing: one time per ray). Each camera ray gets a time
+// t uniform over the shutter from the sampler's Time dimension; the camera is evaluated at t (a
+// moving camera), the ray carries t and World intersects every moving shape where it is at t.
+//
+// What it does to the image (references/analytic-oracles.md § A.8): an emitter of width w sliding
+// by D over the shutter covers each pixel for a fraction of the time, and the pixel's value is that
+// time-averaged coverage; inside the swept band it is L w / D, and pixels it never reaches stay 0.
+// A camera moving by -D over a static scene shows the same image as the scene moving by +D.
+//
+// Chapter 06 is everything distribution ray tracing has so far: the pixel filter of chapter 02
+// (filter importance sampling, weight 1), the thin lens of chapter 05 when the camera has an
+// aperture (common generate_ray; the same lens map), and the shutter. Each is sampled only when the
+// scene calls for it: a static scene draws no time, a pinhole camera no lens point, and costs no
+// more than chapter 02 (bench/bench_effects.cpp). Shading is kept at chapter 02's first-hit eye
+// light (rho |cos theta| + Le, black background); light transport arrives in chapters 03 and 10.
+#pragma once
+
+#include <cmath>
+
+#include "common/camera.hpp"
+#include "common/filter.hpp"
+#include "common/render.hpp"
+#include "common/sampler.hpp"
+#include "common/scene/scene.hpp"
+#include "common/world.hpp"
+
+namespace ris::ch06 {
+
+// The shutter time of one camera ray, uniform over the open shutter [0, 1], and the camera as it is
+// at that time. Draws the Time dimension; call it only when the scene moves.
+inline float shutter_time(const Scene& scene, Sampler& sampler, CameraDesc* camera) {
+  float t = 0.0f;
+  // BEGIN EXERCISE shutter_time
+  // One uniform time per ray (the shutter is a box filter in time: weight 1 over [0, 1]); the
+  // camera is placed where it is at that instant.
+  t = sampler.get_1d(SampleUse::Time);
+  *camera = scene.camera_at_time(t);
+  // END EXERCISE
+  return t;
+}
+
+// What a camera ray (unit direction dir) sees: the emission on the side the surface emits from, plus
+// rho |cos theta|.
+inline Rgb first_hit_radiance(const SurfaceHit& h, const Vec3& dir) {
+  const Material& m = *h.material;
+  Rgb l = m.albedo * std::abs(glm::dot(dir, h.ns));
+  if (m.is_emitter() && (h.front_face || !m.one_sided)) l += m.emission;
+  return l;
+}
+
+// L(x, l, t) of the scene for a film position: a time only when something moves, a lens point only
+// when the camera (at that time) has a lens.
+struct ShutterRadiance {
+  const World& world;
+  const Scene& scene;
+  int width = 0, height = 0;
+  bool moving = false;  // scene.effects.motion_blur
+
+  Rgb operator()(Vec2 film_pos, ThreadContext& ctx) const {
+    CameraDesc camera = scene.camera;
+    const float t = moving ? shutter_time(scene, ctx.sampler, &camera) : 0.0f;
+    const Vec2 lens_u = camera.has_lens() ? ctx.sampler.get_2d(SampleUse::Lens) : Vec2(0.0f);
+    const Ray ray = generate_ray(camera, width, height, film_pos, lens_u, t);
+    ++ctx.rays;
+    SurfaceHit hit;
+    if (!world.intersect(ray, &hit)) return Rgb(0.0f);
+    return first_hit_radiance(hit, ray.dir);
+  }
+};
+
+// One sample of pixel (px, py): a film position from the filter (Pixel dimension), then time and lens.
+struct MotionBlur {
+  ShutterRadiance radiance;
+  FilterKind filter = FilterKind::Box;
+
+  Rgb operator()(int px, int py, ThreadContext& ctx) const {
+    return radiance(filter_film_position(filter, px, py, ctx.sampler.get_2d(SampleUse::Pixel)), ctx);
+  }
+};
+
+}  // namespace ris::ch06
