@@ -1,0 +1,107 @@
+// direct_light: chapter 03's idea in one header. Direct light only, soft shadows.
+//
+// The reflected radiance at the first hit x, seen along wo, with only light that arrives straight
+// from the emitters (the rendering equation truncated at one bounce, K = 1 in DESIGN.md's depth
+// convention; seed slides, "direct illumination"):
+//     L(x, wo) = Le(x, wo) + integral over the hemisphere of  f(wo, wi) Le(y(wi), -wi) |cos theta_x| dwi,
+// where y(wi) is the emitter point seen from x along wi (or nothing when something is in between:
+// the shadow). Estimated with N light samples (--light-samples N), each chosen by the Lights module
+// (common/lights.hpp):
+//     L ~ Le(x, wo) + 1/N sum_k  f(wo, wi_k) L_k |cos theta_k| V(x, y_k) / pdf_sa(wi_k),
+// where pdf_sa is the solid-angle density of the whole choice: a light picked by power (pmf), then a
+// point on it
+//   - by area, converted with pdf_sa = pdf_area r^2 / cos theta_y (Veach 1997, 8.2.2: the variance
+//     grows like 1/r^2 near the light, analytic-oracles.md D.7), or
+//   - by solid angle: the spherical rectangle (Urena et al. 2013) for RectLights, the cone a sphere
+//     subtends for SphereLights (seed slides, "sampling the solid angle"; pbrt-v4 12.2), which
+//     spreads samples over what x actually sees and so has no 1/r^2 blow-up.
+// V is one shadow ray per sample (World::occluded on spawn_ray_to: robust offsets, no epsilons).
+// The soft shadow is the fraction of the light each receiver sees, and it arises on its own: every
+// sample tests visibility and multiplies it into its own f cos L / pdf. POV-Ray's area_light instead
+// multiplies the *average* visibility by the *average* shading (povray-semantics.md § 3), which is
+// wrong in the penumbra when the shading varies over the light; here each lightlet of a POV
+// area_light is a delta light of its own, with its own shadow ray.
+//
+// Delta lights (POV light_source, ris.inc PointLight) give L_k = the irradiance at normal incidence
+// and pdf_sa = the pmf; the same estimator applies. Delta lobes of the BSDF (mirror, glass) cannot
+// be reached by a light sample (f is a Dirac delta, the chance that a sampled wi hits it is 0), so
+// they contribute nothing to direct light here; they arrive with BSDF sampling in ch04, ch07, ch10.
+//
+// The camera ray is the scene's camera (pinhole or orthographic; a thin lens only when the camera
+// has an aperture, a time sample only when something moves: DESIGN.md promise 3).
+#pragma once
+
+#include <cstdint>
+
+#include "common/bsdf.hpp"
+#include "common/camera.hpp"
+#include "common/filter.hpp"
+#include "common/lights.hpp"
+#include "common/render.hpp"
+#include "common/sampler.hpp"
+#include "common/shapes/hit.hpp"
+#include "common/world.hpp"
+
+namespace ris::ch03 {
+
+// The emission seen directly along a camera ray: Le on the side the surface emits from
+// (the "emitters seen directly" term, K = 0).
+inline Rgb emitted(const SurfaceHit& h) {
+  const Material& m = *h.material;
+  const bool emits = m.is_emitter() && (!m.one_sided || h.front_face);
+  return emits ? m.emission : Rgb(0.0f);
+}
+
+// The direct light reflected at the hit h toward wo (unit, pointing away from the surface):
+// n_samples light samples, each with its own shadow ray. Adds the shadow rays traced to *rays.
+inline Rgb direct_light(const World& world, const Lights& lights, const SurfaceHit& h, const Vec3& wo,
+                        int n_samples, Sampler& sampler, uint64_t* rays) {
+  const Bsdf bsdf(*h.material, h.ns, h.hit.ng);
+  if (lights.empty() || !bsdf.has_non_delta() || n_samples <= 0) return Rgb(0.0f);
+  Rgb sum(0.0f);
+  // BEGIN EXERCISE direct_light
+  for (int k = 0; k < n_samples; ++k) {
+    const float u_select = sampler.get_1d(SampleUse::LightSelect);
+    const Vec2 u = sampler.get_2d(SampleUse::Light);
+    LightSample ls;
+    // n_x = 0: the receiver may be lit from either side (two-sided surfaces; Bsdf::eval gives 0
+    // for a wi on the other side of the geometric normal than wo).
+    if (!lights.sample(h.hit.p, Vec3(0.0f), u_select, u, &ls)) continue;
+    const Rgb f = bsdf.eval(wo, ls.wi);
+    if (max_component(f) <= 0.0f) continue;
+    ++*rays;
+    if (world.occluded(spawn_ray_to(h.hit, h.hit.p + ls.dist * ls.wi))) continue;
+    sum += f * ls.L * (bsdf.abs_cos(ls.wi) / ls.pdf_sa);
+  }
+  // END EXERCISE
+  return sum / static_cast<float>(n_samples);
+}
+
+// One pixel sample: a camera ray through an FIS film position (box filter unless told), its first
+// hit, emission seen directly plus direct light.
+struct DirectLighting {
+  const World& world;
+  const Lights& lights;
+  CameraDesc camera;  // the scene's camera at time 0 (a moving camera is evaluated per ray)
+  int width = 0, height = 0;
+  int light_samples = 1;
+  bool lens = false;  // draw a lens sample (the camera has an aperture)
+  bool time = false;  // draw a time sample (something moves)
+  FilterKind filter = FilterKind::Box;
+
+  Rgb operator()(int px, int py, ThreadContext& ctx) const {
+    Sampler& s = ctx.sampler;
+    const Vec2 film_pos = filter_film_position(filter, px, py, s.get_2d(SampleUse::Pixel));
+    const Vec2 lens_u = lens ? s.get_2d(SampleUse::Lens) : Vec2(0.5f);
+    const float t = time ? s.get_1d(SampleUse::Time) : 0.0f;
+    const CameraDesc cam = time ? world.scene().camera_at_time(t) : camera;
+    const Ray ray = generate_ray(cam, width, height, film_pos, lens_u, t);
+    ++ctx.rays;
+    SurfaceHit hit;
+    if (!world.intersect(ray, &hit)) return Rgb(0.0f);  // POV-Ray's default background: black
+    const Vec3 wo = -glm::normalize(ray.dir);
+    return emitted(hit) + direct_light(world, lights, hit, wo, light_samples, s, &ctx.rays);
+  }
+};
+
+}  // namespace ris::ch03
