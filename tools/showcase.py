@@ -112,6 +112,25 @@ CHAPTERS = [
                    scene="scenes/cornell_box.pov", images=["png"])
                for f in ("tent", "gaussian")]),
     ),
+    # ch03: a solid-angle reference on soft_shadow, then area and solid-angle light sampling at equal
+    # spp against it (each run's convergence gives the RMSE-vs-time plot), and the Cornell box.
+    Chapter(
+        id="ch03_area_lights",
+        title="Chapter 03: area lights",
+        what=("Direct light only, soft shadows: at the first hit, N light samples (a light chosen by "
+              "power, a point on it by area or by solid angle: spherical rectangle, sphere cone), each "
+              "with its own shadow ray, estimate f cos L / pdf_sa. Area sampling's variance grows as "
+              "1/r^2 near a light; solid-angle sampling spreads the samples over what the point sees. "
+              "Mirror and glass lobes get no direct light here (delta lobes: ch04 on)."),
+        runs=([Run("reference", ["--spp", "256", "--size", "160x120", "--seed", "7"],
+                   scene="scenes/soft_shadow.pov", images=["exr", "png"])] +
+              [Run(m, ["--light-sampling", m, "--spp", "32", "--size", "160x120", "--seed", "1",
+                       "--ref", "out/report/ch03_area_lights/reference.exr"],
+                   scene="scenes/soft_shadow.pov", images=["png"])
+               for m in ("area", "solid-angle")] +
+              [Run("cornell_box", ["--spp", "16", "--size", "160x120"],
+                   scene="scenes/cornell_box.pov", images=["png"])]),
+    ),
 ]
 
 
