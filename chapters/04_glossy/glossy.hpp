@@ -1,0 +1,175 @@
+// glossy: chapter 04's idea in one header. Light reflected by a glossy surface, estimated by
+// sampling directions from the BSDF (seed slides: "glossy reflection", distribution ray tracing).
+//
+// The reflected radiance at x toward the camera (the rendering equation, one bounce):
+//     L_r(x, wo) = integral over the hemisphere of  f(wo, wi) Le(x <- wi) |cos theta_i| dwi,
+// with f the modified Phong lobe f = Ks (n + 2)/(2 pi) cos^n(alpha), alpha the angle between wi and
+// the mirror direction of wo (Lafortune and Willems 1994), plus Lambert's albedo / pi. Its Monte
+// Carlo estimate with N directions wi_k drawn from a pdf p (Veach 1997, 2.4 and 9.1):
+//     L_r ~ (1/N) sum_k  f(wo, wi_k) Le(wi_k) |cos theta_k| / p(wi_k).
+// Every p that is > 0 wherever f |cos| is gives the right mean; the chapter compares three:
+//   lobe     the Bsdf's own sample(): cos alpha = u^(1/(n+1)) about the mirror direction (and the
+//            cosine lobe for the diffuse part, chosen by lobe weight). The weight f |cos| / p is
+//            (n+2)/(n+1) |cos theta_i| for a pure Phong lobe, so the sharper the lobe, the bigger
+//            the gain. Samples that land below the horizon have weight 0 (analytic-oracles.md A.9:
+//            19 % of them at n = 100 and 85 degrees): this loss is what makes A(theta_o) < Ks.
+//   cosine   p = cos theta / pi over the hemisphere on wo's side: exact for Lambert, poor for a
+//            lobe that is narrower than the cosine.
+//   uniform  p = 1 / (2 pi): the naive baseline.
+// Each sampled ray is traced to the closest surface and picks up the emission Le seen there (area
+// lights and emissive surfaces). Delta lights (point lights, POV-Ray area_light grids) cannot be
+// hit by a BSDF ray and stay dark here: chapter 07 adds light sampling and combines the two by MIS.
+// A sampled ray that hits a non-emitting surface contributes 0: one bounce, no interreflection.
+//
+// Perfect mirrors and glass are delta lobes: no pdf over directions can sample them, so the camera
+// path follows them instead. At every vertex the non-delta lobes are estimated as above and the
+// delta part (Bsdf::sample of the material's mirror/glass lobes only, reflect or refract chosen by
+// Fresnel) continues the camera ray, up to kMaxMirrorBounces delta bounces, so emitters and glossy
+// surfaces seen in mirrors appear. A chain longer than that ends black.
+#pragma once
+
+#include <optional>
+#include <string>
+
+#include "common/bsdf.hpp"
+#include "common/camera.hpp"
+#include "common/filter.hpp"
+#include "common/render.hpp"
+#include "common/sampler.hpp"
+#include "common/sampling.hpp"
+#include "common/world.hpp"
+
+namespace ris::ch04 {
+
+enum class BsdfSampling { Lobe, Cosine, Uniform };
+
+inline std::optional<BsdfSampling> parse_bsdf_sampling(const std::string& name) {
+  if (name == "lobe") return BsdfSampling::Lobe;
+  if (name == "cosine") return BsdfSampling::Cosine;
+  if (name == "uniform") return BsdfSampling::Uniform;
+  return std::nullopt;
+}
+
+// Delta bounces the camera path follows (mirror in mirror, or into and out of a glass sphere).
+inline constexpr int kMaxMirrorBounces = 8;
+
+// The emission seen at a hit: Le on the side(s) the surface emits from.
+inline Rgb emitted_radiance(const SurfaceHit& h) {
+  const Material& m = *h.material;
+  return m.is_emitter() && (!m.one_sided || h.front_face) ? m.emission : Rgb(0.0f);
+}
+
+// The material split into the lobes sampled by the chosen strategy (Lambert and Phong) and the
+// delta lobes the camera path follows (mirror, glass). The Bsdf is the sum of its lobes, so the two
+// parts add up to the whole.
+inline Material non_delta_part(Material m) {
+  m.mirror = Rgb(0.0f);
+  m.mirror_fresnel = false;
+  m.dielectric = false;
+  m.transmission = Rgb(0.0f);
+  return m;
+}
+inline Material delta_part(Material m) {
+  m.albedo = Rgb(0.0f);
+  m.phong_ks = 0.0f;
+  return m;
+}
+
+struct DirectionSample {
+  Vec3 wi{0.0f};
+  Rgb weight{0.0f};  // f |cos theta_i| / pdf_sa
+};
+
+// One direction of the chosen strategy at a vertex with outgoing direction wo; n_side is the
+// shading normal turned to wo's side of the geometric normal. False when the sample carries
+// nothing (below the horizon, or pdf 0).
+inline bool sample_direction(BsdfSampling strategy, const Bsdf& bsdf, const Vec3& wo,
+                             const Vec3& n_side, Vec2 u, float u_lobe, DirectionSample* d) {
+  if (strategy == BsdfSampling::Lobe) {
+    BsdfSample s;
+    if (!bsdf.sample(wo, u, u_lobe, Transport::Radiance, &s) || s.delta || !(s.pdf_sa > 0))
+      return false;
+    d->wi = s.wi;
+    d->weight = s.weight;
+    return true;
+  }
+  const bool cosine = strategy == BsdfSampling::Cosine;
+  const Vec3 local = cosine ? sample_cosine_hemisphere(u) : sample_uniform_hemisphere(u);
+  const float pdf_sa = cosine ? pdf_sa_cosine_hemisphere(local.z) : pdf_sa_uniform_hemisphere();
+  if (!(pdf_sa > 0)) return false;
+  d->wi = Frame(n_side).to_world(local);
+  d->weight = bsdf.eval(wo, d->wi) * (bsdf.abs_cos(d->wi) / pdf_sa);
+  return true;
+}
+
+// The BSDF-sampled estimate of the reflected emission at `hit` toward wo (unit), with n samples:
+// (1/n) sum_k weight_k Le(first surface along wi_k). bsdf holds the non-delta lobes.
+inline Rgb bsdf_sampling_estimate(const World& world, const SurfaceHit& hit, const Bsdf& bsdf,
+                                  const Vec3& wo, BsdfSampling strategy, int n,
+                                  ThreadContext& ctx) {
+  // BEGIN EXERCISE bsdf_sampling_estimate
+  // For k = 1..n: draw a direction with sample_direction (2D and 1D sample of SampleUse::Bsdf),
+  // trace it from the hit with spawn_ray, count the ray in ctx.rays, and add weight times the
+  // emission of what it hits (emitted_radiance); return the mean.
+  const Vec3 n_side = glm::dot(wo, hit.hit.ng) >= 0.0f ? hit.ns : -hit.ns;
+  Rgb sum(0.0f);
+  for (int k = 0; k < n; ++k) {
+    const Vec2 u = ctx.sampler.get_2d(SampleUse::Bsdf);
+    const float u_lobe = ctx.sampler.get_1d(SampleUse::Bsdf);
+    DirectionSample d;
+    if (!sample_direction(strategy, bsdf, wo, n_side, u, u_lobe, &d)) continue;
+    if (max_component(d.weight) <= 0.0f) continue;
+    ++ctx.rays;
+    SurfaceHit seen;
+    if (world.intersect(spawn_ray(hit.hit, d.wi), &seen)) sum += d.weight * emitted_radiance(seen);
+  }
+  return sum / static_cast<float>(n);
+  // END EXERCISE
+}
+
+// The chapter's pixel sample: the camera ray (box filter; a lens sample only with an aperture, a
+// time sample only when something moves), then emission + BSDF-sampled reflection at every
+// vertex of the delta chain.
+struct GlossyRadiance {
+  const World& world;
+  CameraDesc camera;
+  int width = 0, height = 0;
+  BsdfSampling strategy = BsdfSampling::Lobe;
+  int bsdf_samples = 1;
+  bool sample_time = false;
+
+  Rgb operator()(int px, int py, ThreadContext& ctx) const {
+    const Vec2 film =
+        filter_film_position(FilterKind::Box, px, py, ctx.sampler.get_2d(SampleUse::Pixel));
+    const Vec2 lens = camera.has_lens() ? ctx.sampler.get_2d(SampleUse::Lens) : Vec2(0.0f);
+    const float time = sample_time ? ctx.sampler.get_1d(SampleUse::Time) : 0.0f;
+    return radiance(generate_ray(camera, width, height, film, lens, time), ctx);
+  }
+
+  Rgb radiance(Ray ray, ThreadContext& ctx) const {
+    Rgb L(0.0f), throughput(1.0f);
+    for (int bounce = 0; bounce <= kMaxMirrorBounces; ++bounce) {
+      ++ctx.rays;
+      SurfaceHit hit;
+      if (!world.intersect(ray, &hit)) break;  // POV-Ray's default background: black
+      const Vec3 wo = -glm::normalize(ray.dir);
+      L += throughput * emitted_radiance(hit);
+      const Material& m = *hit.material;
+      const Bsdf reflect(non_delta_part(m), hit.ns, hit.hit.ng);
+      if (reflect.has_non_delta())
+        L += throughput * bsdf_sampling_estimate(world, hit, reflect, wo, strategy, bsdf_samples, ctx);
+      if (!m.is_specular()) break;
+      const Bsdf delta(delta_part(m), hit.ns, hit.hit.ng);
+      BsdfSample s;
+      const Vec2 u = ctx.sampler.get_2d(SampleUse::Bsdf);
+      const float u_lobe = ctx.sampler.get_1d(SampleUse::Bsdf);
+      if (!delta.sample(wo, u, u_lobe, Transport::Radiance, &s)) break;
+      throughput *= s.weight;
+      if (max_component(throughput) <= 0.0f) break;
+      ray = spawn_ray(hit.hit, s.wi);
+    }
+    return L;
+  }
+};
+
+}  // namespace ris::ch04
