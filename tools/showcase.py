@@ -131,6 +131,23 @@ CHAPTERS = [
               [Run("cornell_box", ["--spp", "16", "--size", "160x120"],
                    scene="scenes/cornell_box.pov", images=["png"])]),
     ),
+    # ch04: a lobe-sampling reference on glossy.pov, then lobe, cosine and uniform BSDF sampling at
+    # equal spp against it (each run's convergence gives the RMSE-vs-time plot).
+    Chapter(
+        id="ch04_glossy",
+        title="Chapter 04: glossy reflection",
+        what=("Light reflected by modified Phong and Lambert lobes, estimated by BSDF sampling: N "
+              "directions from the lobe (cos alpha = u^(1/(n+1))), the cosine or the uniform "
+              "hemisphere, each traced to the emitter it hits, weight f cos / pdf_sa. The sharper the "
+              "lobe, the more lobe sampling wins. Mirrors and glass are followed by the camera ray; "
+              "delta lights cannot be hit (ch07 adds light sampling)."),
+        runs=([Run("reference", ["--spp", "256", "--size", "160x120", "--seed", "7"],
+                   scene="scenes/glossy.pov", images=["exr", "png"])] +
+              [Run(s, ["--bsdf-sampling", s, "--spp", "32", "--size", "160x120", "--seed", "1",
+                       "--ref", "out/report/ch04_glossy/reference.exr"],
+                   scene="scenes/glossy.pov", images=["png"])
+               for s in ("lobe", "cosine", "uniform")]),
+    ),
 ]
 
 
