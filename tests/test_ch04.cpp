@@ -1,9 +1,9 @@
 // Chapter 04, glossy reflection: the chapter's BSDF-sampling estimator with its three strategies
 // (lobe, cosine, uniform) in scenes built in code. A glossy plate in a white furnace (an emitting
-// enclosure of Le = 1 that reflects nothing) shows the lobe's directional albedo A(theta_o), checked
-// against a quadrature (and that against table A.9); lobe sampling has the lowest variance for a
-// sharp lobe; a Lambertian floor under a spherical emitter matches the closed form; a mirror shows
-// the emitter exactly; 1/2-thread bit-identity; the binary on every scene and on bad input.
+// enclosure of Le = 1 that reflects nothing) shows the lobe's directional albedo A(theta_o),
+// checked against a quadrature (and that against table A.9); lobe sampling has the lowest variance
+// for a sharp lobe; a Lambertian floor under a spherical emitter matches the closed form; a mirror
+// shows the emitter exactly; 1/2-thread bit-identity; the binary on every scene and on bad input.
 #include <sys/wait.h>
 
 #include <catch2/catch.hpp>
@@ -153,9 +153,10 @@ std::string read_text(const std::filesystem::path& path) {
 
 TEST_CASE("the Phong albedo quadrature reproduces table A.9", "[unit][ch04]") {
   // A.9, A(theta_o) for Ks = 1 (3 decimals there).
-  const struct { double n, deg, albedo; } rows[] = {
-      {1, 45, 0.755}, {1, 85, 0.363}, {10, 60, 0.505}, {10, 85, 0.171},
-      {100, 75, 0.259}, {100, 85, 0.098}, {100, 89, 0.049}, {1000, 0, 1.000}};
+  const struct {
+    double n, deg, albedo;
+  } rows[] = {{1, 45, 0.755},   {1, 85, 0.363},   {10, 60, 0.505},  {10, 85, 0.171},
+              {100, 75, 0.259}, {100, 85, 0.098}, {100, 89, 0.049}, {1000, 0, 1.000}};
   for (const auto& r : rows) {
     INFO("n " << r.n << " theta " << r.deg);
     CHECK(std::abs(phong_albedo(r.n, radians(r.deg)) - r.albedo) < 6e-4);
@@ -304,15 +305,17 @@ TEST_CASE("the ch04 binary renders every scene and rejects bad input", "[analyti
   const std::filesystem::path dir = std::filesystem::path(RIS_TEST_OUTPUT_DIR) / "ch04";
   std::filesystem::create_directories(dir);
   int scenes = 0;
-  for (const auto& entry : std::filesystem::directory_iterator(std::string(RIS_SOURCE_DIR) + "/scenes")) {
+  for (const auto& entry :
+       std::filesystem::directory_iterator(std::string(RIS_SOURCE_DIR) + "/scenes")) {
     if (entry.path().extension() != ".pov") continue;
     ++scenes;
     const std::string stem = entry.path().stem().string();
     const std::filesystem::path stats = dir / (stem + ".json");
     std::filesystem::remove(stats);
     INFO(stem);
-    REQUIRE(run(bin("ch04_glossy") + " --bsdf-sampling cosine --bsdf-samples 2 --spp 2 --size 16x12" +
-                " --threads 2 --quiet --stats " + stats.string() + " " + entry.path().string()) == 0);
+    REQUIRE(
+        run(bin("ch04_glossy") + " --bsdf-sampling cosine --bsdf-samples 2 --spp 2 --size 16x12" +
+            " --threads 2 --quiet --stats " + stats.string() + " " + entry.path().string()) == 0);
     const std::string json = read_text(stats);
     CHECK(json.find("\"program\": \"ch04_glossy\"") != std::string::npos);
     CHECK(json.find("\"bsdf_sampling\": \"cosine\"") != std::string::npos);

@@ -157,7 +157,8 @@ struct GlossyRadiance {
       const Material& m = *hit.material;
       const Bsdf reflect(non_delta_part(m), hit.ns, hit.hit.ng);
       if (reflect.has_non_delta())
-        L += throughput * bsdf_sampling_estimate(world, hit, reflect, wo, strategy, bsdf_samples, ctx);
+        L += throughput *
+             bsdf_sampling_estimate(world, hit, reflect, wo, strategy, bsdf_samples, ctx);
       if (!m.is_specular()) break;
       const Bsdf delta(delta_part(m), hit.ns, hit.hit.ng);
       BsdfSample s;

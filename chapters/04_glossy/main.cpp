@@ -24,8 +24,8 @@ int main(int argc, char** argv) {
                  "sampling of the lobe, the cosine or the uniform hemisphere; mirrors followed.");
     cli.add_choice("bsdf-sampling", {"lobe", "cosine", "uniform"}, &sampling_name,
                    "how reflected directions are drawn (default lobe)");
-    cli.add_int("bsdf-samples", &bsdf_samples, "BSDF directions per pixel sample and vertex (default 1)",
-                1, 1 << 16);
+    cli.add_int("bsdf-samples", &bsdf_samples,
+                "BSDF directions per pixel sample and vertex (default 1)", 1, 1 << 16);
     cli.add_render_options(&opt);
     cli.parse(argc, argv);
 
