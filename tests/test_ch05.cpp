@@ -13,6 +13,7 @@
 #include <sstream>
 #include <string>
 
+#include "chapters/02_antialiasing/antialiasing.hpp"
 #include "chapters/05_depth_of_field/thin_lens.hpp"
 #include "common/film.hpp"
 #include "common/rng.hpp"
@@ -295,4 +296,22 @@ TEST_CASE("the ch05 binary lists depth_of_field only with a lens and exits 2 on 
   int files = 0;
   for (const auto& e : std::filesystem::directory_iterator(out)) files += e.path().filename() != "bad.pov";
   CHECK(files == 0);
+}
+
+TEST_CASE("a static pinhole scene gives chapter 02's image bit for bit", "[unit][ch05]") {
+  // Same sampler, seed and filter: with no lens and no time drawn, the pixel dimension lines up and
+  // the rays are chapter 02's.
+  LoadOptions lo;
+  lo.image_width = 40;
+  lo.image_height = 30;
+  const Scene scene = load_scene(std::string(RIS_SOURCE_DIR) + "/scenes/cornell_box.pov", lo);
+  REQUIRE_FALSE(scene.camera.has_lens());
+  REQUIRE_FALSE(scene.effects.motion_blur);
+  const World world(scene, 2);
+  for (FilterKind filter : {FilterKind::Box, FilterKind::Gaussian})
+    for (SamplerKind k : {SamplerKind::Random, SamplerKind::Sobol}) {
+      const ch02::SceneAntialiaser theirs{ch02::SceneRadiance{world, ch02::pinhole(scene.camera), 40, 30}, filter};
+      const DepthOfField mine{LensRadiance{world, scene.camera, 40, 30}, filter};
+      CHECK(same_pixels(*render_film(40, 30, settings(4, 2, k), theirs), *render_film(40, 30, settings(4, 2, k), mine)));
+    }
 }

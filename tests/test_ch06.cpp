@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "chapters/02_antialiasing/antialiasing.hpp"
 #include "chapters/06_motion_blur/shutter.hpp"
 #include "common/film.hpp"
 #include "common/scene/loader.hpp"
@@ -263,4 +264,22 @@ TEST_CASE("the ch06 binary lists the effects it simulated and exits 2 on bad inp
   int files = 0;
   for (const auto& e : std::filesystem::directory_iterator(out)) files += e.path().filename() != "bad.pov";
   CHECK(files == 0);
+}
+
+TEST_CASE("a static pinhole scene gives chapter 02's image bit for bit", "[unit][ch06]") {
+  // Same sampler, seed and filter: with no lens and no time drawn, the pixel dimension lines up and
+  // the rays are chapter 02's.
+  LoadOptions lo;
+  lo.image_width = 40;
+  lo.image_height = 30;
+  const Scene scene = load_scene(std::string(RIS_SOURCE_DIR) + "/scenes/cornell_box.pov", lo);
+  REQUIRE_FALSE(scene.camera.has_lens());
+  REQUIRE_FALSE(scene.effects.motion_blur);
+  const World world(scene, 2);
+  for (FilterKind filter : {FilterKind::Box, FilterKind::Gaussian})
+    for (SamplerKind k : {SamplerKind::Random, SamplerKind::Sobol}) {
+      const ch02::SceneAntialiaser theirs{ch02::SceneRadiance{world, ch02::pinhole(scene.camera), 40, 30}, filter};
+      const MotionBlur mine{ShutterRadiance{world, scene, 40, 30, scene.effects.motion_blur}, filter};
+      CHECK(same_pixels(*render_film(40, 30, settings(4, 2, k), theirs), *render_film(40, 30, settings(4, 2, k), mine)));
+    }
 }
