@@ -148,6 +148,40 @@ CHAPTERS = [
                    scene="scenes/glossy.pov", images=["png"])
                for s in ("lobe", "cosine", "uniform")]),
     ),
+    # ch05: a high-spp reference of dof.pov, then 16 spp against it (convergence plot), and the
+    # Cornell box, whose camera has no lens (no lens dimension drawn).
+    Chapter(
+        id="ch05_depth_of_field",
+        title="Chapter 05: depth of field",
+        what=("A thin lens of radius aperture/4: each camera ray starts at a uniform point of the lens "
+              "and passes through the point where the pinhole ray meets the plane of focus, so that "
+              "plane is sharp and a point at depth z blurs into a disc of radius r|z - f_d|/(z f_d) "
+              "(film units), keeping its flux. Shading: albedo |cos| + emission only."),
+        runs=[Run("reference", ["--spp", "256", "--size", "160x120", "--seed", "7"],
+                  scene="scenes/dof.pov", images=["exr", "png"]),
+              Run("dof_16spp", ["--spp", "16", "--size", "160x120", "--seed", "1",
+                                "--ref", "out/report/ch05_depth_of_field/reference.exr"],
+                  scene="scenes/dof.pov", images=["png"]),
+              Run("pinhole_cornell_box", ["--spp", "16", "--size", "160x120"],
+                  scene="scenes/cornell_box.pov", images=["png"])],
+    ),
+    # ch06: a high-spp reference of motion_blur.pov (moving sphere, box and camera), then 16 spp
+    # against it, and a static scene (no time dimension drawn).
+    Chapter(
+        id="ch06_motion_blur",
+        title="Chapter 06: motion blur",
+        what=("One uniform shutter time per camera ray over [0, 1]; the camera and every moving shape "
+              "are evaluated at that time, so a pixel records the time-averaged coverage of what "
+              "crosses it. Together with the pixel filter and, when the camera has one, the lens. "
+              "Shading: albedo |cos| + emission only."),
+        runs=[Run("reference", ["--spp", "256", "--size", "160x120", "--seed", "7"],
+                  scene="scenes/motion_blur.pov", images=["exr", "png"]),
+              Run("motion_blur_16spp", ["--spp", "16", "--size", "160x120", "--seed", "1",
+                                        "--ref", "out/report/ch06_motion_blur/reference.exr"],
+                  scene="scenes/motion_blur.pov", images=["png"]),
+              Run("static_cornell_box", ["--spp", "16", "--size", "160x120"],
+                  scene="scenes/cornell_box.pov", images=["png"])],
+    ),
 ]
 
 
