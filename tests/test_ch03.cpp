@@ -1,9 +1,9 @@
-// Chapter 03, area lights (direct light only): renders of a Lambertian floor seen by an orthographic
-// camera, each pixel z-tested against rho/pi times the closed-form irradiance averaged over the
-// pixel's floor footprint (Lambert's polygon formula for rectangles, the parallel-disc form factor,
-// the sphere's point-source law, the inverse-square and POV-Ray fade laws), in both light-sampling
-// modes; the lecture's two orthogonal unit squares (Howell C-14); thread determinism; the binary's
-// command line and every repository scene.
+// Chapter 03, area lights (direct light only): renders of a Lambertian floor seen by an
+// orthographic camera, each pixel z-tested against rho/pi times the closed-form irradiance averaged
+// over the pixel's floor footprint (Lambert's polygon formula for rectangles, the parallel-disc
+// form factor, the sphere's point-source law, the inverse-square and POV-Ray fade laws), in both
+// light-sampling modes; the lecture's two orthogonal unit squares (Howell C-14); thread
+// determinism; the binary's command line and every repository scene.
 #include <sys/wait.h>
 
 #include <catch2/catch.hpp>
@@ -23,14 +23,15 @@ using namespace ris;
 
 namespace {
 
-constexpr int kSize = 16;          // pixels per side of the 2 x 2 floor patch
-constexpr double kAlbedo = 0.5;   // pigment 0.5, diffuse 1
+constexpr int kSize = 16;        // pixels per side of the 2 x 2 floor patch
+constexpr double kAlbedo = 0.5;  // pigment 0.5, diffuse 1
 
 // The floor y = 0 (a large polygon), seen from above by an orthographic camera covering
 // x, z in [0, 2]; the lights sit over x < 0, outside the view, so the camera sees only the floor.
 std::string floor_scene(const std::string& lights) {
   return "#version 3.7;\n#include \"ris.inc\"\n"
-         "camera { orthographic location <1, 5, 1> look_at <1, 0, 1> direction -y sky z right x*2 up z*2 }\n"
+         "camera { orthographic location <1, 5, 1> look_at <1, 0, 1> direction -y sky z right x*2 "
+         "up z*2 }\n"
          "polygon { 5, <-3, 0, -3>, <3, 0, -3>, <3, 0, 3>, <-3, 0, 3>, <-3, 0, -3>\n"
          "  texture { pigment { rgb 0.5 } finish { ambient 0 diffuse 1 } } }\n" +
          lights + "\n";
@@ -41,11 +42,12 @@ struct RenderedFloor {
   uint64_t nonfinite = 0;
 };
 
-RenderedFloor render_scene(const Scene& scene, LightSamplingMode mode, uint32_t spp, int light_samples,
-                           int w, int h, int threads = 2) {
+RenderedFloor render_scene(const Scene& scene, LightSamplingMode mode, uint32_t spp,
+                           int light_samples, int w, int h, int threads = 2) {
   const Lights lights(scene, mode);
   const World world(scene, threads);
-  const ch03::DirectLighting integrator{world, lights, scene.camera, w, h, light_samples, false, false};
+  const ch03::DirectLighting integrator{world, lights,        scene.camera, w,
+                                        h,     light_samples, false,        false};
   RenderSettings rs;
   rs.spp = spp;
   rs.threads = threads;
@@ -58,7 +60,8 @@ RenderedFloor render_scene(const Scene& scene, LightSamplingMode mode, uint32_t 
 
 // The floor point behind film position (fx, fy) of the scene's orthographic camera.
 DVec3 floor_point(const Scene& scene, double fx, double fy) {
-  const Ray r = generate_ray(scene.camera, kSize, kSize, Vec2(float(fx), float(fy)), Vec2(0.5f), 0.0f);
+  const Ray r =
+      generate_ray(scene.camera, kSize, kSize, Vec2(float(fx), float(fy)), Vec2(0.5f), 0.0f);
   const double t = -double(r.origin.y) / double(r.dir.y);
   return DVec3(r.origin) + t * DVec3(r.dir);
 }
@@ -72,14 +75,16 @@ using Irradiance = std::function<double(const DVec3& x)>;
 double lambert_polygon(const DVec3& x, const std::vector<DVec3>& verts, double le) {
   double sum = 0;
   for (size_t i = 0; i < verts.size(); ++i) {
-    const DVec3 a = glm::normalize(verts[i] - x), b = glm::normalize(verts[(i + 1) % verts.size()] - x);
+    const DVec3 a = glm::normalize(verts[i] - x),
+                b = glm::normalize(verts[(i + 1) % verts.size()] - x);
     const DVec3 c = glm::cross(a, b);
     sum += std::atan2(glm::length(c), glm::dot(a, b)) * glm::normalize(c).y;
   }
   return le / 2 * std::abs(sum);
 }
 
-// Checks every pixel (|z| < 5.5; a pixel of zero variance must be exact) and the pool of all pixels (|z| < 4.5) against the closed form.
+// Checks every pixel (|z| < 5.5; a pixel of zero variance must be exact) and the pool of all pixels
+// (|z| < 4.5) against the closed form.
 void check_floor(const Scene& scene, const RenderedFloor& img, const Irradiance& e) {
   REQUIRE(img.nonfinite == 0);
   double sum_diff = 0, sum_var = 0, max_abs_z = 0;
@@ -107,7 +112,9 @@ void check_floor(const Scene& scene, const RenderedFloor& img, const Irradiance&
   CHECK(std::abs(pooled_z) < 4.5);
 }
 
-const char* mode_name(LightSamplingMode m) { return m == LightSamplingMode::Area ? "area" : "solid-angle"; }
+const char* mode_name(LightSamplingMode m) {
+  return m == LightSamplingMode::Area ? "area" : "solid-angle";
+}
 
 std::string bin(const std::string& name) { return std::string(RIS_BIN_DIR) + "/" + name; }
 
@@ -146,8 +153,8 @@ TEST_CASE("direct light from a facing and a tilted RectLight is Lambert's formul
   const std::vector<DVec3> flat = {{-1.5, 1, 0.5}, {-0.5, 1, 0.5}, {-0.5, 1, 1.5}, {-1.5, 1, 1.5}};
   // Tilted: edges 0.8 (0.8, 0.6, 0) and z, normal (0.6, -0.8, 0), centre (-0.6, 0.9, 1).
   const DVec3 c(-0.6, 0.9, 1), e1 = 0.8 * DVec3(0.8, 0.6, 0), e2(0, 0, 1);
-  const std::vector<DVec3> tilted = {c - e1 / 2. - e2 / 2., c + e1 / 2. - e2 / 2., c + e1 / 2. + e2 / 2.,
-                                     c - e1 / 2. + e2 / 2.};
+  const std::vector<DVec3> tilted = {c - e1 / 2. - e2 / 2., c + e1 / 2. - e2 / 2.,
+                                     c + e1 / 2. + e2 / 2., c - e1 / 2. + e2 / 2.};
   struct Case {
     std::string sdl;
     std::vector<DVec3> verts;
@@ -163,18 +170,19 @@ TEST_CASE("direct light from a facing and a tilted RectLight is Lambert's formul
     }
 }
 
-TEST_CASE("a wall between a RectLight and the floor casts umbra and penumbra as Lambert's formula on the visible part",
-          "[analytic][ch03]") {
+TEST_CASE("a wall casts umbra and penumbra: Lambert on the visible part of a RectLight", "[analytic][ch03]") {
   // The light of the first case above; a wall x = -0.25, 0 < y < 0.6 (long in z) stands between
   // it and the floor. From the floor point (xf, 0, zf) the segment to the light point (xl, 1, zl)
   // crosses x = -0.25 at height (xf + 0.25) / (xf - xl), so the light is seen where
   // xl > xf - (xf + 0.25) / 0.6: umbra for xf < 0.125, penumbra up to xf = 1.625, then full light.
   const std::string wall =
-      "polygon { 5, <-0.25, 0, -3>, <-0.25, 0.6, -3>, <-0.25, 0.6, 5>, <-0.25, 0, 5>, <-0.25, 0, -3>\n"
+      "polygon { 5, <-0.25, 0, -3>, <-0.25, 0.6, -3>, <-0.25, 0.6, 5>, <-0.25, 0, 5>, <-0.25, 0, "
+      "-3>\n"
       "  texture { pigment { rgb 0.5 } finish { ambient 0 diffuse 1 } } }\n";
   for (LightSamplingMode mode : {LightSamplingMode::Area, LightSamplingMode::SolidAngle}) {
     INFO("--light-sampling " << mode_name(mode));
-    const Scene scene = load_scene_from_string(floor_scene(wall + "RectLight(<-1, 1, 1>, x, z, 5)"), "wall.pov");
+    const Scene scene =
+        load_scene_from_string(floor_scene(wall + "RectLight(<-1, 1, 1>, x, z, 5)"), "wall.pov");
     const RenderedFloor img = render_scene(scene, mode, 64, 2, kSize, kSize);
     check_floor(scene, img, [&](const DVec3& x) {
       const double lo = std::max(-1.5, x.x - (x.x + 0.25) / 0.6);
@@ -184,12 +192,14 @@ TEST_CASE("a wall between a RectLight and the floor casts umbra and penumbra as 
   }
 }
 
-TEST_CASE("direct light from a SphereLight is pi Le (r/d)^2 cos theta per pixel", "[analytic][ch03]") {
+TEST_CASE("direct light from a SphereLight is pi Le (r/d)^2 cos theta per pixel",
+          "[analytic][ch03]") {
   const DVec3 centre(-1, 1.2, 1);
   const double r = 0.3, le = 8;
   for (LightSamplingMode mode : {LightSamplingMode::Area, LightSamplingMode::SolidAngle}) {
     INFO("--light-sampling " << mode_name(mode));
-    const Scene scene = load_scene_from_string(floor_scene("SphereLight(<-1, 1.2, 1>, 0.3, 8)"), "sphere.pov");
+    const Scene scene =
+        load_scene_from_string(floor_scene("SphereLight(<-1, 1.2, 1>, 0.3, 8)"), "sphere.pov");
     const RenderedFloor img = render_scene(scene, mode, 64, 2, kSize, kSize);
     check_floor(scene, img, [&](const DVec3& x) {
       const DVec3 d = centre - x;
@@ -199,24 +209,30 @@ TEST_CASE("direct light from a SphereLight is pi Le (r/d)^2 cos theta per pixel"
   }
 }
 
-TEST_CASE("direct light from an emissive disc is the parallel-disc form factor per pixel", "[analytic][ch03]") {
+TEST_CASE("direct light from an emissive disc is the parallel-disc form factor per pixel",
+          "[analytic][ch03]") {
   // A horizontal two-sided disc of radius R at height h; a floor point at horizontal offset a from
   // its axis: F = 1/2 [1 - (h^2 + a^2 - R^2) / sqrt((h^2 + a^2 + R^2)^2 - 4 a^2 R^2)], E = pi Le F.
   const double radius = 0.5, height = 1, le = 4;
   for (LightSamplingMode mode : {LightSamplingMode::Area, LightSamplingMode::SolidAngle}) {
     INFO("--light-sampling " << mode_name(mode));
     const Scene scene = load_scene_from_string(
-        floor_scene("disc { <-1, 1, 1>, y, 0.5 texture { pigment { rgb 1 } finish { emission 4 } } }"), "disc.pov");
+        floor_scene(
+            "disc { <-1, 1, 1>, y, 0.5 texture { pigment { rgb 1 } finish { emission 4 } } }"),
+        "disc.pov");
     const RenderedFloor img = render_scene(scene, mode, 64, 2, kSize, kSize);
     check_floor(scene, img, [&](const DVec3& x) {
-      const double a2 = (x.x + 1) * (x.x + 1) + (x.z - 1) * (x.z - 1), h2 = height * height, r2 = radius * radius;
-      const double f = 0.5 * (1 - (h2 + a2 - r2) / std::sqrt((h2 + a2 + r2) * (h2 + a2 + r2) - 4 * a2 * r2));
+      const double a2 = (x.x + 1) * (x.x + 1) + (x.z - 1) * (x.z - 1), h2 = height * height,
+                   r2 = radius * radius;
+      const double f =
+          0.5 * (1 - (h2 + a2 - r2) / std::sqrt((h2 + a2 + r2) * (h2 + a2 + r2) - 4 * a2 * r2));
       return kPi * le * f;
     });
   }
 }
 
-TEST_CASE("a PointLight gives I cos theta / d^2 and a POV light_source pi C fade cos theta", "[analytic][ch03]") {
+TEST_CASE("a PointLight gives I cos theta / d^2 and a POV light_source pi C fade cos theta",
+          "[analytic][ch03]") {
   const DVec3 p(-1, 1, 1);
   const auto cos_over = [&](const DVec3& x, double* dist) {
     const DVec3 d = p - x;
@@ -224,8 +240,10 @@ TEST_CASE("a PointLight gives I cos theta / d^2 and a POV light_source pi C fade
     return d.y / *dist;
   };
   {
-    const Scene scene = load_scene_from_string(floor_scene("PointLight(<-1, 1, 1>, 3)"), "point.pov");
-    const RenderedFloor img = render_scene(scene, LightSamplingMode::SolidAngle, 16, 1, kSize, kSize);
+    const Scene scene =
+        load_scene_from_string(floor_scene("PointLight(<-1, 1, 1>, 3)"), "point.pov");
+    const RenderedFloor img =
+        render_scene(scene, LightSamplingMode::SolidAngle, 16, 1, kSize, kSize);
     check_floor(scene, img, [&](const DVec3& x) {
       double d = 0;
       const double c = cos_over(x, &d);
@@ -234,7 +252,8 @@ TEST_CASE("a PointLight gives I cos theta / d^2 and a POV light_source pi C fade
   }
   {
     const Scene scene = load_scene_from_string(
-        floor_scene("light_source { <-1, 1, 1>, rgb 0.5 fade_distance 0.7 fade_power 2 }"), "pov.pov");
+        floor_scene("light_source { <-1, 1, 1>, rgb 0.5 fade_distance 0.7 fade_power 2 }"),
+        "pov.pov");
     const RenderedFloor img = render_scene(scene, LightSamplingMode::Area, 16, 1, kSize, kSize);
     check_floor(scene, img, [&](const DVec3& x) {
       double d = 0;
@@ -244,7 +263,8 @@ TEST_CASE("a PointLight gives I cos theta / d^2 and a POV light_source pi C fade
   }
 }
 
-TEST_CASE("two orthogonal unit squares: the receiver's mean is albedo Le F with F = 0.200044", "[analytic][ch03]") {
+TEST_CASE("two orthogonal unit squares: the receiver's mean is albedo Le F with F = 0.200044",
+          "[analytic][ch03]") {
   // scenes/orthogonal_plates.pov: albedo 0.5, Le 10, the orthographic camera covers exactly the
   // receiver (Howell C-14, analytic-oracles.md A.4). Solid-angle sampling only: area sampling has
   // unbounded variance at the shared edge (analytic-oracles.md D.7), so its standard error is no
@@ -267,7 +287,8 @@ TEST_CASE("ch03 images are bit-identical for 1 and 2 threads", "[unit][ch03]") {
   std::string out[2];
   for (int t = 1; t <= 2; ++t) {
     out[t - 1] = std::string(RIS_TEST_OUTPUT_DIR) + "/ch03_threads_" + std::to_string(t) + ".pfm";
-    REQUIRE(run(bin("ch03_area_lights") + " --quiet --size 48x36 --spp 3 --light-samples 2 --seed 5 --threads " +
+    REQUIRE(run(bin("ch03_area_lights") +
+                " --quiet --size 48x36 --spp 3 --light-samples 2 --seed 5 --threads " +
                 std::to_string(t) + " --out " + out[t - 1] + " " + scene) == 0);
   }
   const std::string a = slurp(out[0]), b = slurp(out[1]);
@@ -290,20 +311,23 @@ TEST_CASE("ch03 exits 2 on a bad option or a bad scene and writes nothing", "[un
   CHECK(run(bin("ch03_area_lights") + " --light-sampling cone" + outs + good) == 2);
   CHECK(run(bin("ch03_area_lights") + " --light-samples 0" + outs + good) == 2);
   int files = 0;
-  for (const auto& e : std::filesystem::directory_iterator(dir)) files += e.path().filename() != "bad.pov";
+  for (const auto& e : std::filesystem::directory_iterator(dir))
+    files += e.path().filename() != "bad.pov";
   CHECK(files == 0);
 }
 
-TEST_CASE("every scene renders in both modes with no nonfinite samples and names its strategy", "[unit][ch03]") {
+TEST_CASE("every scene renders in both modes with no nonfinite samples and names its strategy",
+          "[unit][ch03]") {
   const std::filesystem::path dir = std::filesystem::path(RIS_SOURCE_DIR) / "scenes";
   int scenes = 0;
   for (const auto& entry : std::filesystem::directory_iterator(dir)) {
     if (entry.path().extension() != ".pov") continue;
     for (const char* mode : {"area", "solid-angle"}) {
-      const std::string stats = std::string(RIS_TEST_OUTPUT_DIR) + "/ch03_" + entry.path().stem().string() + "_" +
-                                mode + ".json";
+      const std::string stats = std::string(RIS_TEST_OUTPUT_DIR) + "/ch03_" +
+                                entry.path().stem().string() + "_" + mode + ".json";
       INFO(entry.path().string() << " --light-sampling " << mode);
-      REQUIRE(run(bin("ch03_area_lights") + " --quiet --size 32x24 --spp 2 --threads 2 --light-sampling " + mode +
+      REQUIRE(run(bin("ch03_area_lights") +
+                  " --quiet --size 32x24 --spp 2 --threads 2 --light-sampling " + mode +
                   " --stats " + stats + " " + entry.path().string()) == 0);
       const std::string json = slurp(stats);
       CHECK(json.find("\"nonfinite_samples\": 0") != std::string::npos);

@@ -3,13 +3,14 @@
 // The reflected radiance at the first hit x, seen along wo, with only light that arrives straight
 // from the emitters (the rendering equation truncated at one bounce, K = 1 in DESIGN.md's depth
 // convention; seed slides, "direct illumination"):
-//     L(x, wo) = Le(x, wo) + integral over the hemisphere of  f(wo, wi) Le(y(wi), -wi) |cos theta_x| dwi,
+//     L(x, wo) = Le(x, wo) + integral over the hemisphere of  f(wo, wi) Le(y(wi), -wi) |cos
+//     theta_x| dwi,
 // where y(wi) is the emitter point seen from x along wi (or nothing when something is in between:
 // the shadow). Estimated with N light samples (--light-samples N), each chosen by the Lights module
 // (common/lights.hpp):
 //     L ~ Le(x, wo) + 1/N sum_k  f(wo, wi_k) L_k |cos theta_k| V(x, y_k) / pdf_sa(wi_k),
-// where pdf_sa is the solid-angle density of the whole choice: a light picked by power (pmf), then a
-// point on it
+// where pdf_sa is the solid-angle density of the whole choice: a light picked by power (pmf), then
+// a point on it
 //   - by area, converted with pdf_sa = pdf_area r^2 / cos theta_y (Veach 1997, 8.2.2: the variance
 //     grows like 1/r^2 near the light, analytic-oracles.md D.7), or
 //   - by solid angle: the spherical rectangle (Urena et al. 2013) for RectLights, the cone a sphere
@@ -17,10 +18,10 @@
 //     spreads samples over what x actually sees and so has no 1/r^2 blow-up.
 // V is one shadow ray per sample (World::occluded on spawn_ray_to: robust offsets, no epsilons).
 // The soft shadow is the fraction of the light each receiver sees, and it arises on its own: every
-// sample tests visibility and multiplies it into its own f cos L / pdf. POV-Ray's area_light instead
-// multiplies the *average* visibility by the *average* shading (povray-semantics.md § 3), which is
-// wrong in the penumbra when the shading varies over the light; here each lightlet of a POV
-// area_light is a delta light of its own, with its own shadow ray.
+// sample tests visibility and multiplies it into its own f cos L / pdf. POV-Ray's area_light
+// instead multiplies the *average* visibility by the *average* shading (povray-semantics.md § 3),
+// which is wrong in the penumbra when the shading varies over the light; here each lightlet of a
+// POV area_light is a delta light of its own, with its own shadow ray.
 //
 // Delta lights (POV light_source, ris.inc PointLight) give L_k = the irradiance at normal incidence
 // and pdf_sa = the pmf; the same estimator applies. Delta lobes of the BSDF (mirror, glass) cannot
@@ -54,12 +55,14 @@ inline Rgb emitted(const SurfaceHit& h) {
 
 // The direct light reflected at the hit h toward wo (unit, pointing away from the surface):
 // n_samples light samples, each with its own shadow ray. Adds the shadow rays traced to *rays.
-inline Rgb direct_light(const World& world, const Lights& lights, const SurfaceHit& h, const Vec3& wo,
-                        int n_samples, Sampler& sampler, uint64_t* rays) {
+inline Rgb direct_light(const World& world, const Lights& lights, const SurfaceHit& h,
+                        const Vec3& wo, int n_samples, Sampler& sampler, uint64_t* rays) {
   const Bsdf bsdf(*h.material, h.ns, h.hit.ng);
   if (lights.empty() || !bsdf.has_non_delta() || n_samples <= 0) return Rgb(0.0f);
   Rgb sum(0.0f);
   // BEGIN EXERCISE direct_light
+  // Task: for each of the n_samples light samples, add f(wo, wi) L |cos| / pdf_sa to sum when its
+  // shadow ray is not blocked, and count the shadow rays traced in *rays.
   for (int k = 0; k < n_samples; ++k) {
     const float u_select = sampler.get_1d(SampleUse::LightSelect);
     const Vec2 u = sampler.get_2d(SampleUse::Light);

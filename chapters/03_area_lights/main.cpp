@@ -1,5 +1,5 @@
-// ch03_area_lights: direct light only, soft shadows; lights chosen by power, points on them by area or
-// by solid angle. The idea is in direct_light.hpp; README.md says what to look at.
+// ch03_area_lights: direct light only, soft shadows; lights chosen by power, points on them by area
+// or by solid angle. The idea is in direct_light.hpp; README.md says what to look at.
 #include <chrono>
 #include <iostream>
 #include <stdexcept>
@@ -25,8 +25,8 @@ int main(int argc, char** argv) {
                  "solid angle.");
     cli.add_choice("light-sampling", {"area", "solid-angle"}, &mode_name,
                    "how a point on the chosen light is drawn (default solid-angle)");
-    cli.add_int("light-samples", &light_samples, "light samples (shadow rays) per pixel sample (default 1)",
-                1, 1 << 16);
+    cli.add_int("light-samples", &light_samples,
+                "light samples (shadow rays) per pixel sample (default 1)", 1, 1 << 16);
     cli.add_render_options(&opt);
     cli.parse(argc, argv);
 
@@ -55,8 +55,9 @@ int main(int argc, char** argv) {
       return 2;
     }
     if (lights.unsampled_emitters() > 0)
-      std::cerr << program << ": warning: " << lights.unsampled_emitters()
-                << " emitter(s) that cannot be sampled (infinite planes) light nothing in direct light\n";
+      std::cerr
+          << program << ": warning: " << lights.unsampled_emitters()
+          << " emitter(s) that cannot be sampled (infinite planes) light nothing in direct light\n";
 
     std::optional<ris::Image> ref = ris::load_reference_or_exit(program, opt);
     const ris::World world(scene, opt.threads);
