@@ -78,11 +78,12 @@ Scene furnace_scene(const Material& surface, float le = 1.0f) {
 }
 
 // An orthographic camera whose parallel rays meet the plane y = 0 at angle theta_o from its normal,
-// looking at a 0.2 x 0.2 patch around the origin.
+// through a 0.2 x 0.2 film rectangle centred 20 units from the origin (above the plane even at
+// 89 degrees, where the film's lower edge would dip below it at 5 units).
 CameraDesc oblique_camera(double theta_o) {
   const Vec3 d(float(std::sin(theta_o)), float(-std::cos(theta_o)), 0.0f);
   const Vec3 up(float(std::cos(theta_o)), float(std::sin(theta_o)), 0.0f);
-  return make_orthographic_camera(-5.0f * d, d, Vec3(0, 0, 0.2f), 0.2f * up);
+  return make_orthographic_camera(-20.0f * d, d, Vec3(0, 0, 0.2f), 0.2f * up);
 }
 
 // Renders into `film` (size x size, empty).
@@ -335,4 +336,30 @@ TEST_CASE("the ch04 binary renders every scene and rejects bad input", "[analyti
   std::ofstream(bad) << "sphere { <0, 0, 0>, 1 texture { pigment { rgb 1 } }\n";
   CHECK(run(bin("ch04_glossy") + " --spp 2" + out + bad.string()) == 2);
   CHECK(!std::filesystem::exists(png));
+}
+
+TEST_CASE("sharp lobes at grazing views give finite samples and the right albedo",
+          "[stability][ch04]") {
+  // n = 1e5 (a float pow of cos alpha near 1 is fragile) seen at 89 degrees: most lobe samples are
+  // lost below the horizon. Every strategy stays finite and inside [0, Ks]; lobe sampling, the only
+  // one that finds such a lobe, matches the quadrature.
+  const Scene scene = furnace_scene(phong_plate(1e5f));
+  const World world(scene, 2);
+  const double albedo = phong_albedo(1e5, radians(89));
+  for (BsdfSampling s : kStrategies) {
+    INFO(name_of(s) << " A " << albedo);
+    Film film(8, 8);
+    render_scene(film, world, oblique_camera(radians(89)), s, 256);
+    double lo = INFINITY, hi = -INFINITY;
+    for (int y = 0; y < 8; ++y)
+      for (int x = 0; x < 8; ++x) {
+        lo = std::min(lo, film.pixel(x, y).stats.mean.x);
+        hi = std::max(hi, film.pixel(x, y).stats.mean.x);
+      }
+    CHECK(lo >= 0);
+    if (s == BsdfSampling::Lobe) {
+      CHECK(hi <= 1);
+      CHECK(std::abs(pooled_z(film, [&](int, int) { return albedo; })) < 4.5);
+    }
+  }
 }
