@@ -340,9 +340,10 @@ TEST_CASE("the ch04 binary renders every scene and rejects bad input", "[analyti
 
 TEST_CASE("sharp lobes at grazing views give finite samples and the right albedo",
           "[stability][ch04]") {
-  // n = 1e5 (a float pow of cos alpha near 1 is fragile) seen at 89 degrees: most lobe samples are
-  // lost below the horizon. Every strategy stays finite and inside [0, Ks]; lobe sampling, the only
-  // one that finds such a lobe, matches the quadrature.
+  // n = 1e5 (a float pow of cos alpha near 1 is fragile) seen at 89 degrees: a lobe about 0.2
+  // degrees wide, just above the horizon, so A = cos(89 degrees) = 0.01745 (a 1 % error is many
+  // standard errors). Every strategy stays finite and >= 0; lobe sampling, the only one that finds
+  // such a lobe, stays <= Ks and matches the quadrature.
   const Scene scene = furnace_scene(phong_plate(1e5f));
   const World world(scene, 2);
   const double albedo = phong_albedo(1e5, radians(89));
