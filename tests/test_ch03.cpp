@@ -193,6 +193,55 @@ TEST_CASE("a wall casts umbra and penumbra: Lambert on the visible part of a Rec
   }
 }
 
+TEST_CASE("a POV area_light behind a wall shadows each lightlet on its own", "[analytic][ch03]") {
+  // A 4 x 4 area_light of colour C = 1 (lightlets of C/16 at position + axis (u/3 - 1/2), y = 1,
+  // povray-semantics.md 3), no fade: lightlet i gives pi C/16 cos theta_i = pi/16 / d_i on the
+  // floor, and the wall of the test above hides it from the floor points xf < b_i with
+  // b_i = -(xl_i + 0.25/0.6) / (1/0.6 - 1) (the crossing height 0.6 solved for xf). The expected
+  // pixel is the average of sum_i V_i pi/16 / d_i over the footprint, split at every b_i (the sum
+  // of products, not POV-Ray's product of the average visibility and the average shading).
+  const std::string sdl =
+      "polygon { 5, <-0.25, 0, -3>, <-0.25, 0.6, -3>, <-0.25, 0.6, 5>, <-0.25, 0, 5>, <-0.25, 0, "
+      "-3>\n"
+      "  texture { pigment { rgb 0.5 } finish { ambient 0 diffuse 1 } } }\n"
+      "light_source { <-1, 1, 1>, rgb 1 area_light <1, 0, 0>, <0, 0, 1>, 4, 4 }\n";
+  const Scene scene = load_scene_from_string(floor_scene(sdl), "area_light.pov");
+  const RenderedFloor img = render_scene(scene, LightSamplingMode::SolidAngle, 64, 2, kSize, kSize);
+  REQUIRE(img.nonfinite == 0);
+  double sum_diff = 0, sum_var = 0;
+  for (int py = 0; py < kSize; ++py)
+    for (int px = 0; px < kSize; ++px) {
+      const DVec3 a = floor_point(scene, px, py), b = floor_point(scene, px + 1, py + 1);
+      const double x0 = std::min(a.x, b.x), x1 = std::max(a.x, b.x), z0 = std::min(a.z, b.z),
+                   z1 = std::max(a.z, b.z);
+      double e = 0;  // the footprint's integral of the irradiance, lightlet by lightlet
+      for (int i = 0; i < 4; ++i)
+        for (int j = 0; j < 4; ++j) {
+          const DVec3 l(-1 + (i / 3.0 - 0.5), 1, 1 + (j / 3.0 - 0.5));
+          const double lo = std::max(x0, -(l.x + 0.25 / 0.6) / (1 / 0.6 - 1));
+          if (lo >= x1) continue;
+          constexpr int kQ = 16;  // midpoint rule on the lit part: a smooth integrand there
+          for (int qi = 0; qi < kQ; ++qi)
+            for (int qj = 0; qj < kQ; ++qj) {
+              const DVec3 x(lo + (x1 - lo) * (qi + 0.5) / kQ, 0, z0 + (z1 - z0) * (qj + 0.5) / kQ);
+              e += kPi / 16 / glm::length(l - x) * (x1 - lo) * (z1 - z0) / (kQ * kQ);
+            }
+        }
+      const double expected = kAlbedo / kPi * e / ((x1 - x0) * (z1 - z0));
+      const double got = img.mean.at(px, py).r, var = img.variance_of_mean.at(px, py).r;
+      INFO("pixel " << px << " " << py << " got " << got << " expected " << expected);
+      if (var == 0) {
+        CHECK(got == Approx(expected).margin(1e-12));  // the oracle's rounding at b_i = 0.125 = x1
+        continue;
+      }
+      CHECK(std::abs(got - expected) < 5.5 * std::sqrt(var));
+      sum_diff += got - expected;
+      sum_var += var;
+    }
+  INFO("pooled z " << sum_diff / std::sqrt(sum_var));
+  CHECK(std::abs(sum_diff) < 4.5 * std::sqrt(sum_var));
+}
+
 TEST_CASE("direct light from a SphereLight is pi Le (r/d)^2 cos theta per pixel",
           "[analytic][ch03]") {
   const DVec3 centre(-1, 1.2, 1);
