@@ -29,6 +29,11 @@ if(CMAKE_BUILD_TYPE STREQUAL "Release")
 endif()
 if(RIS_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  # GCC 12 reports false maybe-uninitialized warnings inside libstdc++ (std::regex, std::function)
+  # when the sanitizers instrument it; they stay warnings there.
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    add_compile_options(-Wno-error=maybe-uninitialized)
+  endif()
   add_link_options(-fsanitize=address,undefined)
 endif()
 
