@@ -69,7 +69,7 @@ int main(int argc, char** argv) {
                                                opt.width,
                                                opt.height,
                                                light_samples,
-                                               scene.effects.depth_of_field,
+                                               scene.camera.has_lens(),
                                                scene.effects.motion_blur};
     ris::install_interrupt_handler();
     ris::RenderSettings rs = ris::render_settings(opt);
@@ -83,7 +83,7 @@ int main(int argc, char** argv) {
     // What was simulated: the scene's lights (only when there is something to sample) and the
     // camera effects it calls for. Glossy shows as Phong direct light; mirrors and glass do not.
     const ris::Effects& fx = scene.effects;
-    if (fx.depth_of_field) out.effects.push_back("depth_of_field");
+    if (scene.camera.has_lens()) out.effects.push_back("depth_of_field");
     if (fx.motion_blur) out.effects.push_back("motion_blur");
     if (!lights.empty()) {
       if (fx.area_lights) out.effects.push_back("area_lights");
