@@ -1,7 +1,8 @@
 // Chapter 05, depth of field: the blur spot of an emissive disc off the plane of focus has the
-// closed-form circle-of-confusion radius (its second moment) and keeps its flux; a disc on the plane
-// of focus stays sharp; `aperture 0` changes no pixel and a pinhole scene draws no lens dimension;
-// the thin-lens ray of the exercise is common generate_ray's; threads and the binary's command line.
+// closed-form circle-of-confusion radius (its second moment) and keeps its flux; a disc on the
+// plane of focus stays sharp; `aperture 0` changes no pixel and a pinhole scene draws no lens
+// dimension; the thin-lens ray of the exercise is common generate_ray's; threads and the binary's
+// command line.
 #include <sys/wait.h>
 
 #include <catch2/catch.hpp>
@@ -51,8 +52,8 @@ Scene coc_scene(double z, double s_px, double aperture) {
   const double film = kCrop / kPxPerUnit;  // |right| = |up| for the crop
   std::ostringstream sdl;
   sdl.precision(17);
-  sdl << "camera { perspective location <0, 0, 0> direction <0, 0, 1> right <" << film << ", 0, 0> up <0, "
-      << film << ", 0> aperture " << aperture << " focal_point <0, 0, 5> }\n"
+  sdl << "camera { perspective location <0, 0, 0> direction <0, 0, 1> right <" << film
+      << ", 0, 0> up <0, " << film << ", 0> aperture " << aperture << " focal_point <0, 0, 5> }\n"
       << "disc { <0, 0, " << z << ">, <0, 0, -1>, " << s_px * z / kPxPerUnit
       << " texture { pigment { rgb 1 } finish { ambient 0 diffuse 0 emission 1 } } }\n";
   return load_scene_from_string(sdl.str(), "coc.pov");
@@ -65,10 +66,12 @@ struct MomentSamples {
   LensRadiance radiance;
   double m_a = 0, m_b = 0;
   Rgb operator()(int px, int py, ThreadContext& ctx) const {
-    const Vec2 x = filter_film_position(FilterKind::Box, px, py, ctx.sampler.get_2d(SampleUse::Pixel));
+    const Vec2 x =
+        filter_film_position(FilterKind::Box, px, py, ctx.sampler.get_2d(SampleUse::Pixel));
     const double l = radiance(x, ctx).x;
     const double dx = x.x - 0.5 * kCrop, dy = x.y - 0.5 * kCrop, d2 = dx * dx + dy * dy;
-    return Rgb(static_cast<float>(l), static_cast<float>(l * (d2 - m_a)), static_cast<float>(l * (d2 - m_b)));
+    return Rgb(static_cast<float>(l), static_cast<float>(l * (d2 - m_a)),
+               static_cast<float>(l * (d2 - m_b)));
   }
 };
 
@@ -115,7 +118,8 @@ bool same_pixels(const Film& a, const Film& b) {
 
 }  // namespace
 
-TEST_CASE("the blur spot has the closed-form circle of confusion and keeps its flux", "[analytic][ch05]") {
+TEST_CASE("the blur spot has the closed-form circle of confusion and keeps its flux",
+          "[analytic][ch05]") {
   // A.7: a point at z = 10 spreads into a uniform disc of radius R = r |z - f_d| / (z f_d) in film
   // units, 7.03 px. The disc of radius s (in-focus image) spreads into the convolution of the two
   // uniform discs: second moment R^2/2 + s^2/2 about the centre, flux pi s^2 (emission 1).
@@ -127,13 +131,15 @@ TEST_CASE("the blur spot has the closed-form circle of confusion and keeps its f
   REQUIRE(scene.camera.focal_distance == Approx(5.0f));
   const World world(scene, 2);
   const double moment = 0.5 * r_px * r_px + 0.5 * s_px * s_px;
-  const double wrong = 0.5 * (1.03 * r_px) * (1.03 * r_px) + 0.5 * s_px * s_px;  // a 3% larger radius
+  const double wrong =
+      0.5 * (1.03 * r_px) * (1.03 * r_px) + 0.5 * s_px * s_px;  // a 3% larger radius
   const MomentSamples f{LensRadiance{world, scene.camera, kCrop, kCrop}, moment, wrong};
   const Sums s = render_sums(*render_film(kCrop, kCrop, settings(256, 2), f));
   const double flux = kPi * s_px * s_px;
   INFO("flux " << s.sum.x << " expected " << flux << "; second moment "
                << moment + s.sum.y / s.sum.x << " expected " << moment << "; radius "
-               << std::sqrt(2 * (moment + s.sum.y / s.sum.x) - s_px * s_px) << " px, expected " << r_px);
+               << std::sqrt(2 * (moment + s.sum.y / s.sum.x) - s_px * s_px) << " px, expected "
+               << r_px);
   CHECK(std::abs(s.z(0, flux)) < 4.5);
   CHECK(std::abs(s.z(1, 0.0)) < 4.5);
   CHECK(std::abs(s.z(2, 0.0)) > 6.0);  // the test resolves a 3% error of the radius
@@ -141,7 +147,8 @@ TEST_CASE("the blur spot has the closed-form circle of confusion and keeps its f
   // The same disc on the plane of focus (z = f_d, radius 3 px there too): the same flux.
   const Scene focused = coc_scene(5.0, s_px, 0.4);
   const World world_f(focused, 2);
-  const MomentSamples g{LensRadiance{world_f, focused.camera, kCrop, kCrop}, 0.5 * s_px * s_px, 0.0};
+  const MomentSamples g{LensRadiance{world_f, focused.camera, kCrop, kCrop}, 0.5 * s_px * s_px,
+                        0.0};
   const Sums t = render_sums(*render_film(kCrop, kCrop, settings(256, 2), g));
   CHECK(std::abs(t.z(0, flux)) < 4.5);
   CHECK(std::abs(t.sum.x - s.sum.x) / std::sqrt(t.var.x + s.var.x) < 4.5);
@@ -149,14 +156,15 @@ TEST_CASE("the blur spot has the closed-form circle of confusion and keeps its f
 
 TEST_CASE("a disc on the plane of focus stays sharp through the lens", "[analytic][ch05]") {
   // Every lens ray through a point of the focal plane comes from one film point: a pixel wholly
-  // inside the disc's image is exactly 1 and one wholly outside exactly 0, as with a pinhole; off the
-  // focal plane the same pixels are partly lit.
+  // inside the disc's image is exactly 1 and one wholly outside exactly 0, as with a pinhole; off
+  // the focal plane the same pixels are partly lit.
   const double s_px = 6.0, margin = 0.01;
   const Scene focused = coc_scene(5.0, s_px, 0.4), blurred = coc_scene(6.0, s_px, 0.4);
   const World wf(focused, 2), wb(blurred, 2);
   const DepthOfField df{LensRadiance{wf, focused.camera, kCrop, kCrop}, FilterKind::Box};
   const DepthOfField db{LensRadiance{wb, blurred.camera, kCrop, kCrop}, FilterKind::Box};
-  const auto a = render_film(kCrop, kCrop, settings(16, 2), df), b = render_film(kCrop, kCrop, settings(16, 2), db);
+  const auto a = render_film(kCrop, kCrop, settings(16, 2), df),
+             b = render_film(kCrop, kCrop, settings(16, 2), db);
   int inside = 0, outside = 0, blurred_differs = 0;
   for (int y = 0; y < kCrop; ++y)
     for (int x = 0; x < kCrop; ++x) {
@@ -165,7 +173,8 @@ TEST_CASE("a disc on the plane of focus stays sharp through the lens", "[analyti
         const double dx = x + (c & 1) - 0.5 * kCrop, dy = y + (c >> 1) - 0.5 * kCrop;
         far = std::max(far, std::hypot(dx, dy));
       }
-      const double cx = std::clamp(0.5 * kCrop, double(x), x + 1.0), cy = std::clamp(0.5 * kCrop, double(y), y + 1.0);
+      const double cx = std::clamp(0.5 * kCrop, double(x), x + 1.0),
+                   cy = std::clamp(0.5 * kCrop, double(y), y + 1.0);
       near = std::hypot(cx - 0.5 * kCrop, cy - 0.5 * kCrop);
       const double v = a->pixel(x, y).stats.mean.x, vb = b->pixel(x, y).stats.mean.x;
       if (far < s_px - margin) {
@@ -220,7 +229,8 @@ TEST_CASE("aperture 0 changes no pixel and a pinhole draws no lens dimension", "
 
 TEST_CASE("thin_lens_ray is common generate_ray and focuses on the plane of focus",
           "[exercise][ch05][ex_thin_lens_ray]") {
-  CameraDesc cam = make_look_at_camera(Vec3(0.3f, 1.5f, -5), Vec3(0, 0.5f, 2), Vec3(0, 1, 0), 40.0f, 4.0f / 3.0f);
+  CameraDesc cam = make_look_at_camera(Vec3(0.3f, 1.5f, -5), Vec3(0, 0.5f, 2), Vec3(0, 1, 0), 40.0f,
+                                       4.0f / 3.0f);
   cam.aperture = 0.8f;
   cam.focal_distance = 7.28f;
   const Vec3 view = glm::normalize(cam.direction);
@@ -228,7 +238,8 @@ TEST_CASE("thin_lens_ray is common generate_ray and focuses on the plane of focu
   for (int i = 0; i < 200; ++i) {
     const Vec2 film(rng.next_float() * 64, rng.next_float() * 48);
     const Vec2 u1(rng.next_float(), rng.next_float()), u2(rng.next_float(), rng.next_float());
-    const Ray a = thin_lens_ray(cam, 64, 48, film, u1), b = generate_ray(cam, 64, 48, film, u1, 0.0f);
+    const Ray a = thin_lens_ray(cam, 64, 48, film, u1),
+              b = generate_ray(cam, 64, 48, film, u1, 0.0f);
     const Ray c = thin_lens_ray(cam, 64, 48, film, u2);
     INFO("sample " << i);
     CHECK(glm::length(a.origin - b.origin) < 1e-5f);
@@ -236,7 +247,8 @@ TEST_CASE("thin_lens_ray is common generate_ray and focuses on the plane of focu
     CHECK(std::abs(glm::length(a.dir) - 1.0f) < 1e-6f);
     // Both lens rays meet the focal plane in the same point.
     const auto on_focal_plane = [&](const Ray& r) {
-      const float t = (cam.focal_distance - glm::dot(r.origin - cam.location, view)) / glm::dot(r.dir, view);
+      const float t =
+          (cam.focal_distance - glm::dot(r.origin - cam.location, view)) / glm::dot(r.dir, view);
       return r.origin + t * r.dir;
     };
     CHECK(glm::length(on_focal_plane(a) - on_focal_plane(c)) < 1e-4f);
@@ -258,21 +270,24 @@ TEST_CASE("ch05 images are bit-identical for 1 and 2 threads", "[unit][ch05]") {
   const World world(scene, 2);
   for (SamplerKind k : {SamplerKind::Random, SamplerKind::Stratified, SamplerKind::Sobol}) {
     const DepthOfField f{LensRadiance{world, scene.camera, 40, 30}, FilterKind::Gaussian};
-    CHECK(same_pixels(*render_film(40, 30, settings(8, 1, k), f), *render_film(40, 30, settings(8, 2, k), f)));
+    CHECK(same_pixels(*render_film(40, 30, settings(8, 1, k), f),
+                      *render_film(40, 30, settings(8, 2, k), f)));
   }
 }
 
-TEST_CASE("the ch05 binary lists depth_of_field only with a lens and exits 2 on bad input", "[unit][ch05]") {
+TEST_CASE("the ch05 binary lists depth_of_field only with a lens and exits 2 on bad input",
+          "[unit][ch05]") {
   const std::filesystem::path dir = std::filesystem::path(RIS_TEST_OUTPUT_DIR) / "ch05";
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   int scenes = 0;
-  for (const auto& entry : std::filesystem::directory_iterator(std::filesystem::path(RIS_SOURCE_DIR) / "scenes")) {
+  for (const auto& entry :
+       std::filesystem::directory_iterator(std::filesystem::path(RIS_SOURCE_DIR) / "scenes")) {
     if (entry.path().extension() != ".pov") continue;
     const std::string stats = (dir / (entry.path().stem().string() + ".json")).string();
     INFO(entry.path().string());
-    REQUIRE(run(bin("ch05_depth_of_field") + " --quiet --size 32x24 --spp 2 --threads 2 --stats " + stats + " " +
-                entry.path().string()) == 0);
+    REQUIRE(run(bin("ch05_depth_of_field") + " --quiet --size 32x24 --spp 2 --threads 2 --stats " +
+                stats + " " + entry.path().string()) == 0);
     const std::string json = slurp(stats);
     CHECK(json.find("\"nonfinite_samples\": 0") != std::string::npos);
     const bool dof = entry.path().stem() == "dof";
@@ -287,14 +302,16 @@ TEST_CASE("the ch05 binary lists depth_of_field only with a lens and exits 2 on 
     std::ofstream bad((out / "bad.pov").string());
     bad << "#version 3.7;\ncamera { aperture }\n";
   }
-  const std::string outputs = " --out " + (out / "a.png").string() + " --stats " + (out / "a.json").string();
+  const std::string outputs =
+      " --out " + (out / "a.png").string() + " --stats " + (out / "a.json").string();
   const std::string scene = std::string(RIS_SOURCE_DIR) + "/scenes/dof.pov";
   CHECK(run(bin("ch05_depth_of_field") + outputs + " " + (out / "bad.pov").string()) == 2);
   CHECK(run(bin("ch05_depth_of_field") + outputs + " " + (out / "missing.pov").string()) == 2);
   CHECK(run(bin("ch05_depth_of_field") + outputs + " --filter mitchell " + scene) == 2);
   CHECK(run(bin("ch05_depth_of_field") + outputs + " --spp 0 " + scene) == 2);
   int files = 0;
-  for (const auto& e : std::filesystem::directory_iterator(out)) files += e.path().filename() != "bad.pov";
+  for (const auto& e : std::filesystem::directory_iterator(out))
+    files += e.path().filename() != "bad.pov";
   CHECK(files == 0);
 }
 
@@ -310,8 +327,10 @@ TEST_CASE("a static pinhole scene gives chapter 02's image bit for bit", "[unit]
   const World world(scene, 2);
   for (FilterKind filter : {FilterKind::Box, FilterKind::Gaussian})
     for (SamplerKind k : {SamplerKind::Random, SamplerKind::Sobol}) {
-      const ch02::SceneAntialiaser theirs{ch02::SceneRadiance{world, ch02::pinhole(scene.camera), 40, 30}, filter};
+      const ch02::SceneAntialiaser theirs{
+          ch02::SceneRadiance{world, ch02::pinhole(scene.camera), 40, 30}, filter};
       const DepthOfField mine{LensRadiance{world, scene.camera, 40, 30}, filter};
-      CHECK(same_pixels(*render_film(40, 30, settings(4, 2, k), theirs), *render_film(40, 30, settings(4, 2, k), mine)));
+      CHECK(same_pixels(*render_film(40, 30, settings(4, 2, k), theirs),
+                        *render_film(40, 30, settings(4, 2, k), mine)));
     }
 }

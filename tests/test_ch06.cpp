@@ -38,14 +38,15 @@ std::string slurp(const std::string& path) {
   return text.str();
 }
 
-// The 1-D setup of analytic-oracles.md § A.8 in pixel units: a kW x kH orthographic film whose pixel
-// column u is the world strip x in [u, u+1]; an emitter (Le = 1, no albedo) spanning
-// x in [kA + kD t, kA + kW_sq + kD t] and every row, t the shutter time.
+// The 1-D setup of analytic-oracles.md § A.8 in pixel units: a kW x kH orthographic film whose
+// pixel column u is the world strip x in [u, u+1]; an emitter (Le = 1, no albedo) spanning x in [kA
+// + kD t, kA + kW_sq + kD t] and every row, t the shutter time.
 constexpr int kW = 32, kH = 4;
 constexpr double kA = 4.3, kWSq = 5.2, kD = 13.7;
 
 std::string ortho_camera(const std::string& extra) {
-  return "camera { orthographic location <16, 2, -5> direction z right x*32 up y*4 " + extra + " }\n";
+  return "camera { orthographic location <16, 2, -5> direction z right x*32 up y*4 " + extra +
+         " }\n";
 }
 
 std::string square(const std::string& extra) {
@@ -91,7 +92,8 @@ std::unique_ptr<Film> render_film(int w, int h, const RenderSettings& rs, const 
 
 std::unique_ptr<Film> render_scene(const Scene& scene, int w, int h, const RenderSettings& rs) {
   const World world(scene, 2);
-  const MotionBlur f{ShutterRadiance{world, scene, w, h, scene.effects.motion_blur}, FilterKind::Box};
+  const MotionBlur f{ShutterRadiance{world, scene, w, h, scene.effects.motion_blur},
+                     FilterKind::Box};
   return render_film(w, h, rs, f);
 }
 
@@ -138,15 +140,18 @@ TEST_CASE("the closed form of the sliding square's coverage is right", "[unit][c
   CHECK(expected_coverage(24) == 0.0);
 }
 
-TEST_CASE("time-averaged coverage of a sliding square is its closed form per pixel", "[analytic][ch06]") {
-  const Scene scene = load_scene_from_string(ortho_camera("") + square("translate x*13.7*clock"), "slide.pov");
+TEST_CASE("time-averaged coverage of a sliding square is its closed form per pixel",
+          "[analytic][ch06]") {
+  const Scene scene =
+      load_scene_from_string(ortho_camera("") + square("translate x*13.7*clock"), "slide.pov");
   REQUIRE(scene.effects.motion_blur);
   REQUIRE(scene.camera.projection == CameraDesc::Projection::Orthographic);
   constexpr uint32_t kSpp = 1024;
   check_coverage(*render_scene(scene, kW, kH, settings(kSpp, 2)), kSpp);
 }
 
-TEST_CASE("a moving camera gives the image of the scene moving the opposite way", "[analytic][ch06]") {
+TEST_CASE("a moving camera gives the image of the scene moving the opposite way",
+          "[analytic][ch06]") {
   const Scene moving_square =
       load_scene_from_string(ortho_camera("") + square("translate x*13.7*clock"), "a.pov");
   const Scene moving_camera =
@@ -162,28 +167,34 @@ TEST_CASE("a moving camera gives the image of the scene moving the opposite way"
   double max_diff = 0;
   for (int y = 0; y < kH; ++y)
     for (int x = 0; x < kW; ++x)
-      max_diff = std::max(max_diff, std::abs(a->pixel(x, y).stats.mean.x - b->pixel(x, y).stats.mean.x));
+      max_diff =
+          std::max(max_diff, std::abs(a->pixel(x, y).stats.mean.x - b->pixel(x, y).stats.mean.x));
   CHECK(max_diff <= 2.0 / kSpp);
 }
 
-TEST_CASE("a constant clock transform and a static scene change no pixel and draw no time", "[unit][ch06]") {
+TEST_CASE("a constant clock transform and a static scene change no pixel and draw no time",
+          "[unit][ch06]") {
   const std::string rest =
       "sphere { <1, 0.5, 5>, 0.5 texture { pigment { rgb 1 } finish { emission 2 } } }\n"
       "plane { y, 0 texture { pigment { rgb 0.5 } finish { diffuse 1 } } }\n";
-  const std::string camera = "camera { location <0, 1.5, -5> look_at <0, 0.5, 2> right x*4/3 angle 40 ";
+  const std::string camera =
+      "camera { location <0, 1.5, -5> look_at <0, 0.5, 2> right x*4/3 angle 40 ";
   const std::string ball = "sphere { <0, 0.5, 2>, 0.5 texture { pigment { rgb <0.2, 0.8, 0.2> } } ";
   const Scene plain = load_scene_from_string(camera + "}\n" + ball + "}\n" + rest, "a.pov");
-  const Scene zero =
-      load_scene_from_string(camera + "translate clock*0 }\n" + ball + "translate clock*0 }\n" + rest, "b.pov");
-  const Scene moving = load_scene_from_string(camera + "}\n" + ball + "translate x*clock }\n" + rest, "c.pov");
+  const Scene zero = load_scene_from_string(
+      camera + "translate clock*0 }\n" + ball + "translate clock*0 }\n" + rest, "b.pov");
+  const Scene moving =
+      load_scene_from_string(camera + "}\n" + ball + "translate x*clock }\n" + rest, "c.pov");
   CHECK_FALSE(zero.effects.motion_blur);
   CHECK(moving.effects.motion_blur);
   for (SamplerKind k : {SamplerKind::Random, SamplerKind::Sobol})
-    CHECK(same_pixels(*render_scene(plain, 40, 30, settings(4, 2, k)), *render_scene(zero, 40, 30, settings(4, 2, k))));
+    CHECK(same_pixels(*render_scene(plain, 40, 30, settings(4, 2, k)),
+                      *render_scene(zero, 40, 30, settings(4, 2, k))));
   // The Time and total requests of each pixel sample, as an image.
   const auto time_dims = [](const World& w, const Scene& s) {
     return [&w, &s](int px, int py, ThreadContext& ctx) {
-      MotionBlur{ShutterRadiance{w, s, 40, 30, s.effects.motion_blur}, FilterKind::Box}(px, py, ctx);
+      MotionBlur{ShutterRadiance{w, s, 40, 30, s.effects.motion_blur}, FilterKind::Box}(px, py,
+                                                                                        ctx);
       return Rgb(static_cast<float>(ctx.sampler.dimensions_used(SampleUse::Time)),
                  static_cast<float>(ctx.sampler.dimensions_used_total()), 0.0f);
     };
@@ -200,7 +211,8 @@ TEST_CASE("a constant clock transform and a static scene change no pixel and dra
 
 TEST_CASE("shutter_time is uniform over the shutter and places the camera at that time",
           "[exercise][ch06][ex_shutter_time]") {
-  const Scene scene = load_scene_from_string(ortho_camera("translate -x*13.7*clock") + square(""), "b.pov");
+  const Scene scene =
+      load_scene_from_string(ortho_camera("translate -x*13.7*clock") + square(""), "b.pov");
   constexpr uint32_t kN = 4096;
   Sampler sampler(SamplerKind::Random, kN, 9);
   double sum = 0;
@@ -228,23 +240,27 @@ TEST_CASE("ch06 images are bit-identical for 1 and 2 threads", "[unit][ch06]") {
   const Scene scene = load_scene(std::string(RIS_SOURCE_DIR) + "/scenes/motion_blur.pov", lo);
   REQUIRE(scene.effects.motion_blur);
   for (SamplerKind k : {SamplerKind::Random, SamplerKind::Stratified, SamplerKind::Sobol})
-    CHECK(same_pixels(*render_scene(scene, 40, 30, settings(8, 1, k)), *render_scene(scene, 40, 30, settings(8, 2, k))));
+    CHECK(same_pixels(*render_scene(scene, 40, 30, settings(8, 1, k)),
+                      *render_scene(scene, 40, 30, settings(8, 2, k))));
 }
 
-TEST_CASE("the ch06 binary lists the effects it simulated and exits 2 on bad input", "[unit][ch06]") {
+TEST_CASE("the ch06 binary lists the effects it simulated and exits 2 on bad input",
+          "[unit][ch06]") {
   const std::filesystem::path dir = std::filesystem::path(RIS_TEST_OUTPUT_DIR) / "ch06";
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   int scenes = 0;
-  for (const auto& entry : std::filesystem::directory_iterator(std::filesystem::path(RIS_SOURCE_DIR) / "scenes")) {
+  for (const auto& entry :
+       std::filesystem::directory_iterator(std::filesystem::path(RIS_SOURCE_DIR) / "scenes")) {
     if (entry.path().extension() != ".pov") continue;
     const std::string stats = (dir / (entry.path().stem().string() + ".json")).string();
     INFO(entry.path().string());
-    REQUIRE(run(bin("ch06_motion_blur") + " --quiet --size 32x24 --spp 2 --threads 2 --stats " + stats + " " +
-                entry.path().string()) == 0);
+    REQUIRE(run(bin("ch06_motion_blur") + " --quiet --size 32x24 --spp 2 --threads 2 --stats " +
+                stats + " " + entry.path().string()) == 0);
     const std::string json = slurp(stats);
     CHECK(json.find("\"nonfinite_samples\": 0") != std::string::npos);
-    CHECK((json.find("\"motion_blur\"") != std::string::npos) == (entry.path().stem() == "motion_blur"));
+    CHECK((json.find("\"motion_blur\"") != std::string::npos) ==
+          (entry.path().stem() == "motion_blur"));
     CHECK((json.find("\"depth_of_field\"") != std::string::npos) == (entry.path().stem() == "dof"));
     ++scenes;
   }
@@ -255,14 +271,16 @@ TEST_CASE("the ch06 binary lists the effects it simulated and exits 2 on bad inp
     std::ofstream bad((out / "bad.pov").string());
     bad << "#version 3.7;\nsphere { <0, 0, 0>, 1 translate clock* }\n";
   }
-  const std::string outputs = " --out " + (out / "a.png").string() + " --stats " + (out / "a.json").string();
+  const std::string outputs =
+      " --out " + (out / "a.png").string() + " --stats " + (out / "a.json").string();
   const std::string scene = std::string(RIS_SOURCE_DIR) + "/scenes/motion_blur.pov";
   CHECK(run(bin("ch06_motion_blur") + outputs + " " + (out / "bad.pov").string()) == 2);
   CHECK(run(bin("ch06_motion_blur") + outputs + " " + (out / "missing.pov").string()) == 2);
   CHECK(run(bin("ch06_motion_blur") + outputs + " --sampler halton " + scene) == 2);
   CHECK(run(bin("ch06_motion_blur") + outputs + " --size 0x0 " + scene) == 2);
   int files = 0;
-  for (const auto& e : std::filesystem::directory_iterator(out)) files += e.path().filename() != "bad.pov";
+  for (const auto& e : std::filesystem::directory_iterator(out))
+    files += e.path().filename() != "bad.pov";
   CHECK(files == 0);
 }
 
@@ -278,8 +296,11 @@ TEST_CASE("a static pinhole scene gives chapter 02's image bit for bit", "[unit]
   const World world(scene, 2);
   for (FilterKind filter : {FilterKind::Box, FilterKind::Gaussian})
     for (SamplerKind k : {SamplerKind::Random, SamplerKind::Sobol}) {
-      const ch02::SceneAntialiaser theirs{ch02::SceneRadiance{world, ch02::pinhole(scene.camera), 40, 30}, filter};
-      const MotionBlur mine{ShutterRadiance{world, scene, 40, 30, scene.effects.motion_blur}, filter};
-      CHECK(same_pixels(*render_film(40, 30, settings(4, 2, k), theirs), *render_film(40, 30, settings(4, 2, k), mine)));
+      const ch02::SceneAntialiaser theirs{
+          ch02::SceneRadiance{world, ch02::pinhole(scene.camera), 40, 30}, filter};
+      const MotionBlur mine{ShutterRadiance{world, scene, 40, 30, scene.effects.motion_blur},
+                            filter};
+      CHECK(same_pixels(*render_film(40, 30, settings(4, 2, k), theirs),
+                        *render_film(40, 30, settings(4, 2, k), mine)));
     }
 }

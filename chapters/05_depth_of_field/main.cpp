@@ -18,7 +18,8 @@ int main(int argc, char** argv) {
   return ris::guarded_main(program, [&] {
     ris::RenderOptions opt;
     std::string sampler_name = "sobol", filter_name = "box";
-    ris::Cli cli(program, "Depth of field: a thin lens focused on the plane at the scene's focal distance.");
+    ris::Cli cli(program,
+                 "Depth of field: a thin lens focused on the plane at the scene's focal distance.");
     cli.add_choice("sampler", {"random", "stratified", "sobol"}, &sampler_name,
                    "how the pixel and lens dimensions are sampled (default sobol)");
     cli.add_choice("filter", {"box", "tent", "gaussian"}, &filter_name,

@@ -5,8 +5,8 @@
 // where L(x, l) is the radiance along the ray from lens point l towards the point the pinhole ray
 // through film position x meets on the plane of focus (pbrt-v4 cameras.cpp, "Modify ray for depth
 // of field"; Cook, Porter and Carpenter 1984, distribution ray tracing). The lens point is uniform
-// on a disc of radius r = aperture / 4 (POV-Ray's `aperture` a, measured: DESIGN.md), drawn with the
-// concentric map of Shirley and Chiu 1997 from the sampler's Lens dimension.
+// on a disc of radius r = aperture / 4 (POV-Ray's `aperture` a, measured: DESIGN.md), drawn with
+// the concentric map of Shirley and Chiu 1997 from the sampler's Lens dimension.
 //
 // What it does to the image (references/analytic-oracles.md § A.7): every point of the plane of
 // focus, at distance f_d = |focal_point - location| along the view direction, is sharp (all lens
@@ -17,8 +17,8 @@
 // and keeps its flux: the lens only redistributes the light of the point over the disc.
 //
 // The pixel filter is chapter 02's (filter importance sampling, weight 1 per sample). Shading is
-// kept trivial so the image is about the lens: L = rho |cos theta| + Le at the first hit, black on a
-// miss (chapter 02's eye light). Light transport arrives in chapters 03 and 10.
+// kept trivial so the image is about the lens: L = rho |cos theta| + Le at the first hit, black on
+// a miss (chapter 02's eye light). Light transport arrives in chapters 03 and 10.
 //
 // Simulate only what the scene asks for: without an aperture (or with `aperture 0`) the lens
 // dimension is never drawn and the ray is the pinhole ray, bit for bit.
@@ -84,7 +84,8 @@ struct DepthOfField {
   FilterKind filter = FilterKind::Box;
 
   Rgb operator()(int px, int py, ThreadContext& ctx) const {
-    return radiance(filter_film_position(filter, px, py, ctx.sampler.get_2d(SampleUse::Pixel)), ctx);
+    return radiance(filter_film_position(filter, px, py, ctx.sampler.get_2d(SampleUse::Pixel)),
+                    ctx);
   }
 };
 

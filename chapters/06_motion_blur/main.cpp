@@ -18,7 +18,9 @@ int main(int argc, char** argv) {
   return ris::guarded_main(program, [&] {
     ris::RenderOptions opt;
     std::string sampler_name = "sobol", filter_name = "box";
-    ris::Cli cli(program, "Motion blur: one shutter time per camera ray; moving shapes and a moving camera.");
+    ris::Cli cli(
+        program,
+        "Motion blur: one shutter time per camera ray; moving shapes and a moving camera.");
     cli.add_choice("sampler", {"random", "stratified", "sobol"}, &sampler_name,
                    "how the pixel, time and lens dimensions are sampled (default sobol)");
     cli.add_choice("filter", {"box", "tent", "gaussian"}, &filter_name,
@@ -64,7 +66,8 @@ int main(int argc, char** argv) {
     out.strategy = [&](ris::JsonWriter& j) {
       j.key("sampler").value(sampler_name);
       j.key("filter").value(filter_name);
-      j.key("shutter").value(scene.effects.motion_blur ? "[0, 1], one uniform time per ray" : "none");
+      j.key("shutter").value(scene.effects.motion_blur ? "[0, 1], one uniform time per ray"
+                                                       : "none");
       j.key("lens_radius").value(cam.has_lens() ? static_cast<double>(cam.lens_radius()) : 0.0);
       j.key("focal_distance").value(static_cast<double>(cam.focal_distance));
       j.key("shading").value("albedo |cos| + emission");

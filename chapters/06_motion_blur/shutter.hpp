@@ -3,10 +3,11 @@
 // The measuring equation (seed slides, "shutter") gains the time dimension: with the shutter open
 // over [0, 1] (POV-Ray's `clock`, DESIGN.md "Motion"), pixel j measures
 //     I_j = integral over [0, 1] and the film (and the lens) of  W(x - c_j) L(x, l, t) dx dl dt,
-// L(x, l, t) being the radiance the camera ray of time t sees in the scene as it is at time t (Cook,
-// Porter and Carpenter 1984, distribution ray tracing: one time per ray). Each camera ray gets a time
-// t uniform over the shutter from the sampler's Time dimension; the camera is evaluated at t (a
-// moving camera), the ray carries t and World intersects every moving shape where it is at t.
+// L(x, l, t) being the radiance the camera ray of time t sees in the scene as it is at time t
+// (Cook, Porter and Carpenter 1984, distribution ray tracing: one time per ray). Each camera ray
+// gets a time t uniform over the shutter from the sampler's Time dimension; the camera is evaluated
+// at t (a moving camera), the ray carries t and World intersects every moving shape where it is at
+// t.
 //
 // What it does to the image (references/analytic-oracles.md § A.8): an emitter of width w sliding
 // by D over the shutter covers each pixel for a fraction of the time, and the pixel's value is that
@@ -45,8 +46,8 @@ inline float shutter_time(const Scene& scene, Sampler& sampler, CameraDesc* came
   return t;
 }
 
-// What a camera ray (unit direction dir) sees: the emission on the side the surface emits from, plus
-// rho |cos theta|.
+// What a camera ray (unit direction dir) sees: the emission on the side the surface emits from,
+// plus rho |cos theta|.
 inline Rgb first_hit_radiance(const SurfaceHit& h, const Vec3& dir) {
   const Material& m = *h.material;
   Rgb l = m.albedo * std::abs(glm::dot(dir, h.ns));
@@ -74,13 +75,15 @@ struct ShutterRadiance {
   }
 };
 
-// One sample of pixel (px, py): a film position from the filter (Pixel dimension), then time and lens.
+// One sample of pixel (px, py): a film position from the filter (Pixel dimension), then time and
+// lens.
 struct MotionBlur {
   ShutterRadiance radiance;
   FilterKind filter = FilterKind::Box;
 
   Rgb operator()(int px, int py, ThreadContext& ctx) const {
-    return radiance(filter_film_position(filter, px, py, ctx.sampler.get_2d(SampleUse::Pixel)), ctx);
+    return radiance(filter_film_position(filter, px, py, ctx.sampler.get_2d(SampleUse::Pixel)),
+                    ctx);
   }
 };
 
