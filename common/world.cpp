@@ -11,7 +11,9 @@ constexpr int kKinds = 6;  // the kinds of ShapeRef::Kind
 
 int kind_index(ShapeRef::Kind k) { return static_cast<int>(k); }
 
-bool finite(const Vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
+bool finite(const Vec3& v) {
+  return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
+}
 
 // A usable direction: finite and not zero.
 bool good_direction(const Vec3& v) { return finite(v) && glm::dot(v, v) > 0.0f; }
@@ -56,8 +58,8 @@ World::World(const Scene& scene, int threads) : scene_(&scene) {
   const int lights = static_cast<int>(scene.area_lights.size());
   auto check = [&](const ShapeBase& b, const char* what, size_t i) {
     auto fail = [&](const char* field, int value) {
-      throw std::invalid_argument("world: " + std::string(what) + " " + std::to_string(i) + ": " + field + " " +
-                                  std::to_string(value) + " out of range");
+      throw std::invalid_argument("world: " + std::string(what) + " " + std::to_string(i) + ": " +
+                                  field + " " + std::to_string(value) + " out of range");
     };
     if (b.material < 0 || b.material >= materials) fail("material", b.material);
     if (b.motion < -1 || b.motion >= motions) fail("motion", b.motion);
@@ -67,7 +69,8 @@ World::World(const Scene& scene, int threads) : scene_(&scene) {
   Compiled all, casting;  // casting: only shapes that cast shadows (used when some do not)
   bool any_no_shadow = false;
   Degenerate bad;
-  // A shape goes into the lists as a ShapePrimitive placed by its motion, its transform, or nothing.
+  // A shape goes into the lists as a ShapePrimitive placed by its motion, its transform, or
+  // nothing.
   auto primitive = [&](const Shape& s, const ShapeBase& b) {
     ShapePrimitive p;
     p.shape = s;
@@ -106,7 +109,8 @@ World::World(const Scene& scene, int threads) : scene_(&scene) {
       add(t, [&](Compiled& c) { c.add_shape(primitive(g, t), ref); });
   }
   // The analytic shapes: each list, its kind, and what makes one degenerate (left out, counted).
-  auto add_analytic = [&](const auto& list, ShapeRef::Kind kind, const char* what, auto&& degenerate, int* count) {
+  auto add_analytic = [&](const auto& list, ShapeRef::Kind kind, const char* what,
+                          auto&& degenerate, int* count) {
     for (size_t i = 0; i < list.size(); ++i) {
       const auto& shape = list[i];
       check(shape, what, i);
@@ -118,17 +122,26 @@ World::World(const Scene& scene, int threads) : scene_(&scene) {
       add(shape, [&](Compiled& c) { c.add_shape(primitive(shape.geom, shape), ref); });
     }
   };
-  add_analytic(scene.spheres, ShapeRef::Kind::Sphere, "sphere", [](const Sphere& g) {
-    return !(g.radius > 0.0f) || !std::isfinite(g.radius) || !finite(g.center);
-  }, &bad.spheres);
-  add_analytic(scene.boxes, ShapeRef::Kind::Box, "box", [](const Box& g) {
-    return !finite(g.lo) || !finite(g.hi) || !(g.area() > 0.0f);
-  }, &bad.boxes);
-  add_analytic(scene.discs, ShapeRef::Kind::Disc, "disc", [](const Disc& g) {
-    return !(g.area() > 0.0f) || !std::isfinite(g.radius) || !good_direction(g.n);
-  }, &bad.discs);
+  add_analytic(
+      scene.spheres, ShapeRef::Kind::Sphere, "sphere",
+      [](const Sphere& g) {
+        return !(g.radius > 0.0f) || !std::isfinite(g.radius) || !finite(g.center);
+      },
+      &bad.spheres);
+  add_analytic(
+      scene.boxes, ShapeRef::Kind::Box, "box",
+      [](const Box& g) { return !finite(g.lo) || !finite(g.hi) || !(g.area() > 0.0f); },
+      &bad.boxes);
+  add_analytic(
+      scene.discs, ShapeRef::Kind::Disc, "disc",
+      [](const Disc& g) {
+        return !(g.area() > 0.0f) || !std::isfinite(g.radius) || !good_direction(g.n);
+      },
+      &bad.discs);
   int no_polygon = 0;  // Polygon::from_points already refuses degenerate outlines
-  add_analytic(scene.polygons, ShapeRef::Kind::Polygon, "polygon", [](const Polygon&) { return false; }, &no_polygon);
+  add_analytic(
+      scene.polygons, ShapeRef::Kind::Polygon, "polygon", [](const Polygon&) { return false; },
+      &no_polygon);
   std::vector<std::pair<int, ScenePlane>> moving;
   for (size_t i = 0; i < scene.planes.size(); ++i) {
     const ScenePlane& p = scene.planes[i];
@@ -151,7 +164,8 @@ World::World(const Scene& scene, int threads) : scene_(&scene) {
   separate_shadow_ = any_no_shadow;
   if (separate_shadow_) shadow_bvh_ = Bvh(casting.geometry, threads);
   for (const auto& [index, p] : moving) {
-    // A plane with a static has_xform (only from scenes built in code) is a motion constant in time.
+    // A plane with a static has_xform (only from scenes built in code) is a motion constant in
+    // time.
     moving_planes_.push_back({p.geom, p.motion, static_cast<uint32_t>(refs_.size()), !p.no_shadow});
     refs_.push_back({ShapeRef::Kind::Plane, index});
   }
@@ -166,7 +180,8 @@ World::World(const Scene& scene, int threads) : scene_(&scene) {
   for (size_t e = 0; e < scene.emitters.size(); ++e) {
     ShapeRef r = scene.emitters[e];
     int k = kind_index(r.kind);
-    if (k < 0 || k >= kKinds || r.index < 0 || r.index >= static_cast<int>(emitter_index_[k].size()))
+    if (k < 0 || k >= kKinds || r.index < 0 ||
+        r.index >= static_cast<int>(emitter_index_[k].size()))
       throw std::invalid_argument("world: emitter " + std::to_string(e) + " names no shape");
     emitter_index_[k][r.index] = static_cast<int>(e);
   }
@@ -179,19 +194,26 @@ World::World(const Scene& scene, int threads) : scene_(&scene) {
   warn(bad.boxes, "box(es) of zero area or non-finite corners left out");
   warn(bad.discs, "disc(s) of zero area or a bad normal left out");
   warn(bad.planes, "plane(s) with a zero or non-finite normal left out");
-  warn(bad.normals, "triangle(s) with a zero or non-finite mesh normal: shaded with the geometric normal");
+  warn(bad.normals,
+       "triangle(s) with a zero or non-finite mesh normal: shaded with the geometric normal");
   build_seconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
 const ShapeBase& World::base_of(ShapeRef ref) const {
   const Scene& s = *scene_;
   switch (ref.kind) {
-    case ShapeRef::Kind::Sphere: return s.spheres[ref.index];
-    case ShapeRef::Kind::Triangle: return s.triangles[ref.index];
-    case ShapeRef::Kind::Box: return s.boxes[ref.index];
-    case ShapeRef::Kind::Disc: return s.discs[ref.index];
-    case ShapeRef::Kind::Polygon: return s.polygons[ref.index];
-    case ShapeRef::Kind::Plane: break;
+    case ShapeRef::Kind::Sphere:
+      return s.spheres[ref.index];
+    case ShapeRef::Kind::Triangle:
+      return s.triangles[ref.index];
+    case ShapeRef::Kind::Box:
+      return s.boxes[ref.index];
+    case ShapeRef::Kind::Disc:
+      return s.discs[ref.index];
+    case ShapeRef::Kind::Polygon:
+      return s.polygons[ref.index];
+    case ShapeRef::Kind::Plane:
+      break;
   }
   return s.planes[ref.index];
 }

@@ -20,7 +20,8 @@
 //    traversal, and shadow rays stay any-hit). Without no_shadow shapes there is one tree.
 //  - Degenerate input (zero-area triangles, spheres of zero or non-finite radius, discs of zero
 //    radius, bad mesh normals) is left out or repaired and reported once per kind in warnings().
-//  - Moving planes (a plane under a clock-dependent transform) are outside the Bvh, which keeps only
+//  - Moving planes (a plane under a clock-dependent transform) are outside the Bvh, which keeps
+//  only
 //    static planes: they are tested one by one at the ray's time.
 //
 // The World keeps a reference to the Scene: the Scene must outlive it.
@@ -40,14 +41,14 @@ namespace ris {
 
 // A hit with what shading needs.
 struct SurfaceHit {
-  Hit hit;                            // t, p, p_error, ng (geometric normal), uv, prim, time
-  Vec3 ns{0.0f, 0.0f, 1.0f};          // unit shading normal on the side of ng (see above)
-  const Material* material = nullptr; // never null after a hit
-  ShapeRef shape;                     // which shape of the scene was hit
-  int area_light = -1;                // index into Scene::area_lights when this is light geometry
-  int emitter = -1;                   // index into Scene::emitters when the material emits
-  bool front_face = true;             // the ray arrived on the side ng points to (dot(d, ng) < 0)
-  bool no_shadow = false;             // the shape casts no shadow (POV no_shadow)
+  Hit hit;                             // t, p, p_error, ng (geometric normal), uv, prim, time
+  Vec3 ns{0.0f, 0.0f, 1.0f};           // unit shading normal on the side of ng (see above)
+  const Material* material = nullptr;  // never null after a hit
+  ShapeRef shape;                      // which shape of the scene was hit
+  int area_light = -1;                 // index into Scene::area_lights when this is light geometry
+  int emitter = -1;                    // index into Scene::emitters when the material emits
+  bool front_face = true;              // the ray arrived on the side ng points to (dot(d, ng) < 0)
+  bool no_shadow = false;              // the shape casts no shadow (POV no_shadow)
 };
 
 class World {
@@ -73,9 +74,9 @@ class World {
 
  private:
   struct MovingPlane {
-    Plane local;     // in object space
-    int motion;      // index into Scene::motions
-    uint32_t prim;   // its Hit::prim id
+    Plane local;    // in object space
+    int motion;     // index into Scene::motions
+    uint32_t prim;  // its Hit::prim id
     bool casts_shadow;
   };
   const ShapeBase& base_of(ShapeRef ref) const;
@@ -86,10 +87,11 @@ class World {
   Bvh bvh_;
   Bvh shadow_bvh_;
   bool separate_shadow_ = false;
-  std::vector<ShapeRef> refs_;          // by Hit::prim: Bvh order, then the moving planes
+  std::vector<ShapeRef> refs_;  // by Hit::prim: Bvh order, then the moving planes
   std::vector<MovingPlane> moving_planes_;
-  std::vector<uint8_t> use_normals_;    // per scene triangle: its mesh normals are good
-  std::array<std::vector<int>, 6> emitter_index_;  // per ShapeRef::Kind, per shape: Scene::emitters index
+  std::vector<uint8_t> use_normals_;  // per scene triangle: its mesh normals are good
+  std::array<std::vector<int>, 6>
+      emitter_index_;  // per ShapeRef::Kind, per shape: Scene::emitters index
   std::vector<std::string> warnings_;
   double build_seconds_ = 0;
 };

@@ -1,9 +1,8 @@
 // Chapter 01, ray casting: AOVs against closed forms, the camera ray against common/camera's,
 // pixel coverage of an orthographic camera, determinism over threads, and the binary's behaviour.
-#include <catch2/catch.hpp>
-
 #include <sys/wait.h>
 
+#include <catch2/catch.hpp>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -21,8 +20,8 @@ namespace {
 
 constexpr int kW = 48, kH = 36;
 
-Image render_aov(const Scene& scene, Aov aov, PixelSampling pixel, uint32_t spp = 1, int threads = 2,
-                 int w = kW, int h = kH) {
+Image render_aov(const Scene& scene, Aov aov, PixelSampling pixel, uint32_t spp = 1,
+                 int threads = 2, int w = kW, int h = kH) {
   World world(scene, threads);
   RayCaster caster{world, scene.camera, w, h, aov, pixel};
   RenderSettings rs;
@@ -83,7 +82,8 @@ std::string slurp(const std::string& path) {
 
 }  // namespace
 
-TEST_CASE("camera_ray is the POV-Ray camera ray of common camera", "[exercise][ch01][ex_camera_ray]") {
+TEST_CASE("camera_ray is the POV-Ray camera ray of common camera",
+          "[exercise][ch01][ex_camera_ray]") {
   const CameraDesc cams[] = {
       make_look_at_camera(Vec3(1, 2, -3), Vec3(0, 0.5f, 0), Vec3(0, 1, 0), 55.0f, 4.0f / 3.0f),
       make_look_at_camera(Vec3(-4, 1, 2), Vec3(0, 0, 0), Vec3(0.2f, 1, 0), 90.0f, 2.0f),
@@ -104,7 +104,8 @@ TEST_CASE("camera_ray is the POV-Ray camera ray of common camera", "[exercise][c
   }
 }
 
-TEST_CASE("depth AOV of a plane and a sphere is the analytic distance per pixel", "[analytic][ch01]") {
+TEST_CASE("depth AOV of a plane and a sphere is the analytic distance per pixel",
+          "[analytic][ch01]") {
   // Plane z = 4 facing the camera: depth = 4 / cos(angle to the axis) for the pixel-centre ray.
   Scene plane = sphere_scene();
   plane.spheres.clear();
@@ -140,7 +141,8 @@ TEST_CASE("depth AOV of a plane and a sphere is the analytic distance per pixel"
   CHECK(worst < 1e-4);
 }
 
-TEST_CASE("normal and albedo AOVs of a sphere are its analytic normal and its albedo", "[analytic][ch01]") {
+TEST_CASE("normal and albedo AOVs of a sphere are its analytic normal and its albedo",
+          "[analytic][ch01]") {
   Scene s = sphere_scene();
   const Image normal = render_aov(s, Aov::Normal, PixelSampling::Centre);
   const Image albedo = render_aov(s, Aov::Albedo, PixelSampling::Centre);
@@ -181,7 +183,8 @@ TEST_CASE("orthographic camera of a unit square covers exactly its pixels", "[an
       }
     CHECK(wrong == 0);
   }
-  // The depth of an orthographic ray is the distance from the film plane: 3 everywhere on the square.
+  // The depth of an orthographic ray is the distance from the film plane: 3 everywhere on the
+  // square.
   Image depth = render_aov(s, Aov::Depth, PixelSampling::Area, 4, 2, 16, 16);
   CHECK(depth.at(9, 5).x == Approx(3.0f).epsilon(1e-6));
 }
@@ -230,25 +233,28 @@ TEST_CASE("ch01 exits 2 on a bad scene and writes nothing", "[unit][ch01]") {
     std::ofstream bad(dir + "/bad.pov");
     bad << "#version 3.7;\nsphere { <0, 0, 0>, }\n";
   }
-  CHECK(run(bin("ch01_ray_casting") + " --out " + dir + "/a.png --stats " + dir + "/a.json " + dir + "/bad.pov") == 2);
+  CHECK(run(bin("ch01_ray_casting") + " --out " + dir + "/a.png --stats " + dir + "/a.json " + dir +
+            "/bad.pov") == 2);
   CHECK(run(bin("ch01_ray_casting") + " --out " + dir + "/b.png " + dir + "/missing.pov") == 2);
   CHECK(run(bin("ch01_ray_casting") + " --aov colour " + dir + "/bad.pov") == 2);
   int files = 0;
-  for (const auto& e : std::filesystem::directory_iterator(dir)) files += e.path().filename() != "bad.pov";
+  for (const auto& e : std::filesystem::directory_iterator(dir))
+    files += e.path().filename() != "bad.pov";
   CHECK(files == 0);
 }
 
-TEST_CASE("every scene renders with no nonfinite samples and lists no simulated effect", "[unit][ch01]") {
+TEST_CASE("every scene renders with no nonfinite samples and lists no simulated effect",
+          "[unit][ch01]") {
   const std::filesystem::path dir = std::filesystem::path(RIS_SOURCE_DIR) / "scenes";
   int scenes = 0;
   for (const auto& entry : std::filesystem::directory_iterator(dir)) {
     if (entry.path().extension() != ".pov") continue;
     for (const char* aov : {"shaded", "normal", "depth"}) {
-      const std::string stats = std::string(RIS_TEST_OUTPUT_DIR) + "/ch01_" + entry.path().stem().string() + "_" +
-                                aov + ".json";
+      const std::string stats = std::string(RIS_TEST_OUTPUT_DIR) + "/ch01_" +
+                                entry.path().stem().string() + "_" + aov + ".json";
       INFO(entry.path().string() << " --aov " << aov);
-      REQUIRE(run(bin("ch01_ray_casting") + " --quiet --size 80x60 --threads 2 --aov " + aov + " --stats " + stats +
-                  " " + entry.path().string()) == 0);
+      REQUIRE(run(bin("ch01_ray_casting") + " --quiet --size 80x60 --threads 2 --aov " + aov +
+                  " --stats " + stats + " " + entry.path().string()) == 0);
       const std::string json = slurp(stats);
       CHECK(json.find("\"nonfinite_samples\": 0") != std::string::npos);
       CHECK(json.find("\"effects\": []") != std::string::npos);

@@ -1,12 +1,10 @@
 // World (common/world.hpp): closest hits against brute force over the scene's shapes, shading
 // normals, no_shadow, motion, and self-intersection of rays spawned in tiny and far enclosures.
-#include <catch2/catch.hpp>
-
 #include <algorithm>
+#include <catch2/catch.hpp>
 #include <filesystem>
-#include <string>
-
 #include <glm/gtc/matrix_transform.hpp>
+#include <string>
 
 #include "common/rng.hpp"
 #include "common/scene/loader.hpp"
@@ -34,16 +32,23 @@ bool shape_hit(const Scene& s, ShapeRef ref, const Ray& ray, Hit* hit) {
     return intersect_transformed(shape, m, glm::inverse(m), ray, ray.tmax, *hit);
   };
   switch (ref.kind) {
-    case ShapeRef::Kind::Sphere: return placed(s.spheres[ref.index].geom, s.spheres[ref.index]);
-    case ShapeRef::Kind::Triangle: return placed(s.triangles[ref.index].geom, s.triangles[ref.index]);
-    case ShapeRef::Kind::Box: return placed(s.boxes[ref.index].geom, s.boxes[ref.index]);
-    case ShapeRef::Kind::Disc: return placed(s.discs[ref.index].geom, s.discs[ref.index]);
-    case ShapeRef::Kind::Polygon: return placed(s.polygons[ref.index].geom, s.polygons[ref.index]);
-    case ShapeRef::Kind::Plane: break;
+    case ShapeRef::Kind::Sphere:
+      return placed(s.spheres[ref.index].geom, s.spheres[ref.index]);
+    case ShapeRef::Kind::Triangle:
+      return placed(s.triangles[ref.index].geom, s.triangles[ref.index]);
+    case ShapeRef::Kind::Box:
+      return placed(s.boxes[ref.index].geom, s.boxes[ref.index]);
+    case ShapeRef::Kind::Disc:
+      return placed(s.discs[ref.index].geom, s.discs[ref.index]);
+    case ShapeRef::Kind::Polygon:
+      return placed(s.polygons[ref.index].geom, s.polygons[ref.index]);
+    case ShapeRef::Kind::Plane:
+      break;
   }
   const ScenePlane& p = s.planes[ref.index];
   if (p.motion < 0 && !p.has_xform) return p.geom.intersect(ray, ray.tmax, *hit);
-  glm::dmat4 m(p.motion >= 0 ? s.motions[p.motion](ray.time) : p.xform.to_world), inv = glm::inverse(m);
+  glm::dmat4 m(p.motion >= 0 ? s.motions[p.motion](ray.time) : p.xform.to_world),
+      inv = glm::inverse(m);
   Ray local = ray;
   local.origin = Vec3(inv * glm::dvec4(glm::dvec3(ray.origin), 1.0));
   local.dir = Vec3(inv * glm::dvec4(glm::dvec3(ray.dir), 0.0));
@@ -66,12 +71,18 @@ std::vector<ShapeRef> all_shapes(const Scene& s) {
 
 const ShapeBase& base_of(const Scene& s, ShapeRef r) {
   switch (r.kind) {
-    case ShapeRef::Kind::Sphere: return s.spheres[r.index];
-    case ShapeRef::Kind::Triangle: return s.triangles[r.index];
-    case ShapeRef::Kind::Box: return s.boxes[r.index];
-    case ShapeRef::Kind::Disc: return s.discs[r.index];
-    case ShapeRef::Kind::Polygon: return s.polygons[r.index];
-    case ShapeRef::Kind::Plane: break;
+    case ShapeRef::Kind::Sphere:
+      return s.spheres[r.index];
+    case ShapeRef::Kind::Triangle:
+      return s.triangles[r.index];
+    case ShapeRef::Kind::Box:
+      return s.boxes[r.index];
+    case ShapeRef::Kind::Disc:
+      return s.discs[r.index];
+    case ShapeRef::Kind::Polygon:
+      return s.polygons[r.index];
+    case ShapeRef::Kind::Plane:
+      break;
   }
   return s.planes[r.index];
 }
@@ -81,7 +92,8 @@ struct BruteHit {
   float t = kInfinity;
 };
 
-BruteHit brute_force(const Scene& s, const std::vector<ShapeRef>& refs, const Ray& ray, bool shadow = false) {
+BruteHit brute_force(const Scene& s, const std::vector<ShapeRef>& refs, const Ray& ray,
+                     bool shadow = false) {
   BruteHit best;
   for (ShapeRef r : refs) {
     if (shadow && base_of(s, r).no_shadow) continue;
@@ -104,7 +116,8 @@ void check_against_brute_force(const Scene& scene, int rays, uint64_t seed) {
   int hits = 0, mismatches = 0;
   for (int i = 0; i < rays; ++i) {
     const float time = rng.next_float();
-    Ray ray = generate_ray(scene.camera, 64, 48, Vec2(64 * rng.next_float(), 48 * rng.next_float()), Vec2(0.5f), time);
+    Ray ray = generate_ray(scene.camera, 64, 48, Vec2(64 * rng.next_float(), 48 * rng.next_float()),
+                           Vec2(0.5f), time);
     for (int bounce = 0; bounce < 2; ++bounce) {
       SurfaceHit sh;
       const bool w = world.intersect(ray, &sh);
@@ -113,19 +126,21 @@ void check_against_brute_force(const Scene& scene, int rays, uint64_t seed) {
       // the segment to a point short of the closest hit and on the unbounded ray.
       Ray segment = ray;
       segment.tmax = b.found ? 0.5f * b.t : 10.0f;
-      const bool shadows_ok = world.occluded(ray) == brute_force(scene, refs, ray, true).found &&
-                              world.occluded(segment) == brute_force(scene, refs, segment, true).found;
+      const bool shadows_ok =
+          world.occluded(ray) == brute_force(scene, refs, ray, true).found &&
+          world.occluded(segment) == brute_force(scene, refs, segment, true).found;
       bool ok = w == b.found && shadows_ok;
       if (ok && w) {
         Hit own;
-        ok = close_t(sh.hit.t, b.t) && shape_hit(scene, sh.shape, ray, &own) && close_t(own.t, b.t) &&
+        ok = close_t(sh.hit.t, b.t) && shape_hit(scene, sh.shape, ray, &own) &&
+             close_t(own.t, b.t) &&
              sh.material == &scene.materials[base_of(scene, sh.shape).material] &&
              std::isfinite(sh.ns.x + sh.ns.y + sh.ns.z) && glm::dot(sh.ns, sh.hit.ng) >= 0.0f;
       }
       if (!ok) {
         ++mismatches;
-        UNSCOPED_INFO("ray " << i << " bounce " << bounce << ": world " << w << " t " << sh.hit.t << ", brute "
-                             << b.found << " t " << b.t);
+        UNSCOPED_INFO("ray " << i << " bounce " << bounce << ": world " << w << " t " << sh.hit.t
+                             << ", brute " << b.found << " t " << b.t);
       }
       if (!w) break;
       ++hits;
@@ -152,13 +167,16 @@ Scene mixed_scene() {
   Pcg32 rng(7, 1);
   for (int i = 0; i < 30; ++i) {
     SceneSphere sp;
-    sp.geom = Sphere{Vec3(8 * rng.next_float() - 4, 8 * rng.next_float() - 4, 8 * rng.next_float() - 4), 0.2f + rng.next_float()};
+    sp.geom =
+        Sphere{Vec3(8 * rng.next_float() - 4, 8 * rng.next_float() - 4, 8 * rng.next_float() - 4),
+               0.2f + rng.next_float()};
     sp.material = 1 + i % 2;
     s.spheres.push_back(sp);
   }
   SceneSphere ellipsoid;
   ellipsoid.has_xform = true;
-  ellipsoid.xform.to_world = glm::translate(Mat4(1.0f), Vec3(2, 1, 0)) * rotation(30, Vec3(0, 0, 1)) *
+  ellipsoid.xform.to_world = glm::translate(Mat4(1.0f), Vec3(2, 1, 0)) *
+                             rotation(30, Vec3(0, 0, 1)) *
                              glm::scale(Mat4(1.0f), Vec3(2.0f, 0.5f, 1.0f));
   ellipsoid.xform.to_object = glm::inverse(ellipsoid.xform.to_world);
   s.spheres.push_back(ellipsoid);
@@ -177,21 +195,26 @@ Scene mixed_scene() {
   box.geom = Box{Vec3(-1, -3, -1), Vec3(1, -2, 1)};
   s.boxes.push_back(box);
   box.has_xform = true;
-  box.xform.to_world = glm::translate(Mat4(1.0f), Vec3(-2, 2, 1)) * rotation(40, glm::normalize(Vec3(1, 1, 0)));
+  box.xform.to_world =
+      glm::translate(Mat4(1.0f), Vec3(-2, 2, 1)) * rotation(40, glm::normalize(Vec3(1, 1, 0)));
   box.xform.to_object = glm::inverse(box.xform.to_world);
   s.boxes.push_back(box);
   SceneDisc disc;
   disc.geom = Disc{Vec3(0, 3, 0), glm::normalize(Vec3(0.2f, 1, -0.3f)), 1.5f, 0.5f};
   s.discs.push_back(disc);
   ScenePolygon poly;
-  poly.geom = *Polygon::from_points({Vec3(-3, 0, 3), Vec3(-1, 0, 3), Vec3(-1, 2, 3), Vec3(-3, 2, 3), Vec3(-3, 0, 3)});
+  poly.geom = *Polygon::from_points(
+      {Vec3(-3, 0, 3), Vec3(-1, 0, 3), Vec3(-1, 2, 3), Vec3(-3, 2, 3), Vec3(-3, 0, 3)});
   s.polygons.push_back(poly);
   ScenePlane floor;
   floor.geom = Plane{Vec3(0, 1, 0), -5.0f};
   s.planes.push_back(floor);
   // Moving: a sphere, a box and a tilted plane (translations and a rotation over the shutter).
-  s.motions.push_back([](float t) { return glm::translate(Mat4(1.0f), Vec3(3.0f * t, 0.0f, 0.0f)); });
-  s.motions.push_back([](float t) { return glm::translate(Mat4(1.0f), Vec3(0, -1, -3)) * rotation(90.0f * t, Vec3(0, 1, 0)); });
+  s.motions.push_back(
+      [](float t) { return glm::translate(Mat4(1.0f), Vec3(3.0f * t, 0.0f, 0.0f)); });
+  s.motions.push_back([](float t) {
+    return glm::translate(Mat4(1.0f), Vec3(0, -1, -3)) * rotation(90.0f * t, Vec3(0, 1, 0));
+  });
   s.motions.push_back([](float t) { return rotation(20.0f * t, Vec3(1, 0, 0)); });
   SceneSphere moving;
   moving.geom = Sphere{Vec3(-2, -1, -2), 0.7f};
@@ -215,8 +238,8 @@ TEST_CASE("world agrees with brute force on a scene built in code", "[unit]") {
   Scene s = mixed_scene();
   World world(s, 1);
   CHECK(world.warnings().empty());
-  CHECK(world.primitive_count() == s.spheres.size() + s.triangles.size() + s.boxes.size() + s.discs.size() +
-                                       s.polygons.size() + s.planes.size());
+  CHECK(world.primitive_count() == s.spheres.size() + s.triangles.size() + s.boxes.size() +
+                                       s.discs.size() + s.polygons.size() + s.planes.size());
   check_against_brute_force(s, 3000, 11);
 }
 
@@ -239,7 +262,8 @@ TEST_CASE("mesh normals are interpolated and faced to the geometric normal", "[u
   SceneTriangle t;
   t.geom = Triangle{Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0)};  // ng = +z by the winding
   t.has_normals = true;
-  t.n = {glm::normalize(Vec3(-1, 0, 1)), glm::normalize(Vec3(1, 0, 1)), glm::normalize(Vec3(0, 1, 1))};
+  t.n = {glm::normalize(Vec3(-1, 0, 1)), glm::normalize(Vec3(1, 0, 1)),
+         glm::normalize(Vec3(0, 1, 1))};
   s.triangles.push_back(t);
   SceneTriangle flipped = t;  // the same normals pointing away from ng: shading flips them
   for (Vec3& n : flipped.n) n = -n;
@@ -271,7 +295,8 @@ TEST_CASE("mesh normals of transformed and moving triangles turn with them", "[u
   SceneTriangle t;  // in object space: the unit right triangle in z = 0, normals tilted toward +x
   t.geom = Triangle{Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0)};
   t.has_normals = true;
-  t.n = {glm::normalize(Vec3(1, 0, 1)), glm::normalize(Vec3(1, 0, 1)), glm::normalize(Vec3(1, 0, 1))};
+  t.n = {glm::normalize(Vec3(1, 0, 1)), glm::normalize(Vec3(1, 0, 1)),
+         glm::normalize(Vec3(1, 0, 1))};
   // Placed by a rotation of 90 degrees about y (x -> -z, z -> x) and a translation to z = 5: the
   // normal (1, 0, 1)/sqrt 2 becomes (1, 0, -1)/sqrt 2.
   const Mat4 place = glm::translate(Mat4(1.0f), Vec3(0, 0, 5)) * rotation(90.0f, Vec3(0, 1, 0));
@@ -280,10 +305,13 @@ TEST_CASE("mesh normals of transformed and moving triangles turn with them", "[u
   fixed.xform.to_world = place;
   fixed.xform.to_object = glm::inverse(place);
   s.triangles.push_back(fixed);
-  // The same triangle moving: at time tau it is placed by the same rotation, moved up by 2 + 10 tau.
+  // The same triangle moving: at time tau it is placed by the same rotation, moved up by 2 + 10
+  // tau.
   SceneTriangle moving = t;
   moving.motion = 0;
-  s.motions.push_back([place](float tau) { return glm::translate(Mat4(1.0f), Vec3(0, 2.0f + 10.0f * tau, 0)) * place; });
+  s.motions.push_back([place](float tau) {
+    return glm::translate(Mat4(1.0f), Vec3(0, 2.0f + 10.0f * tau, 0)) * place;
+  });
   s.triangles.push_back(moving);
   World world(s, 1);
   const Vec3 expected = glm::normalize(Vec3(1, 0, -1));
@@ -309,7 +337,11 @@ TEST_CASE("bad mesh normals fall back to the geometric normal with one warning",
     SceneTriangle t;
     t.geom = Triangle{Vec3(0, 0, float(i)), Vec3(1, 0, float(i)), Vec3(0, 1, float(i))};
     t.has_normals = true;
-    t.n = {Vec3(0, 0, 1), i == 0 ? Vec3(std::nanf("")) : i == 1 ? Vec3(0.0f) : Vec3(0.6f, 0, 0.8f), Vec3(0, 0, 1)};
+    t.n = {Vec3(0, 0, 1),
+           i == 0   ? Vec3(std::nanf(""))
+           : i == 1 ? Vec3(0.0f)
+                    : Vec3(0.6f, 0, 0.8f),
+           Vec3(0, 0, 1)};
     s.triangles.push_back(t);
   }
   SceneTriangle sliver;  // zero area: left out
@@ -374,7 +406,8 @@ TEST_CASE("no_shadow geometry is hit by camera rays but casts no shadow", "[unit
 TEST_CASE("moving objects are hit where the motion puts them at the ray time", "[unit]") {
   Scene s;
   s.materials = {Material{}};
-  s.motions.push_back([](float t) { return glm::translate(Mat4(1.0f), Vec3(4.0f * t, 0.0f, 0.0f)); });
+  s.motions.push_back(
+      [](float t) { return glm::translate(Mat4(1.0f), Vec3(4.0f * t, 0.0f, 0.0f)); });
   SceneSphere sphere;
   sphere.geom = Sphere{Vec3(0, 0, 10), 1.0f};
   sphere.motion = 0;
@@ -382,7 +415,8 @@ TEST_CASE("moving objects are hit where the motion puts them at the ray time", "
   SceneBox box;  // moves up by 3 over the shutter
   box.geom = Box{Vec3(-6, -1, 19), Vec3(-4, 1, 21)};
   box.motion = 1;
-  s.motions.push_back([](float t) { return glm::translate(Mat4(1.0f), Vec3(0.0f, 3.0f * t, 0.0f)); });
+  s.motions.push_back(
+      [](float t) { return glm::translate(Mat4(1.0f), Vec3(0.0f, 3.0f * t, 0.0f)); });
   s.boxes.push_back(box);
   World world(s, 2);
   Pcg32 rng(21, 1);
@@ -440,7 +474,8 @@ Scene enclosure(Enclosure kind, float scale, Vec3 centre) {
       SceneBox b;
       b.geom = Box{Vec3(-scale), Vec3(scale)};
       b.has_xform = true;
-      b.xform.to_world = glm::translate(Mat4(1.0f), centre) * rotation(33.0f, glm::normalize(Vec3(1, 2, 3)));
+      b.xform.to_world =
+          glm::translate(Mat4(1.0f), centre) * rotation(33.0f, glm::normalize(Vec3(1, 2, 3)));
       b.xform.to_object = glm::inverse(b.xform.to_world);
       s.boxes.push_back(b);
       break;
@@ -452,8 +487,11 @@ Scene enclosure(Enclosure kind, float scale, Vec3 centre) {
       break;
     }
     case Enclosure::Mesh: {
-      auto corner = [&](int i) { return Vec3(i & 1 ? hi.x : lo.x, i & 2 ? hi.y : lo.y, i & 4 ? hi.z : lo.z); };
-      const int quads[6][4] = {{0, 1, 3, 2}, {4, 6, 7, 5}, {0, 4, 5, 1}, {2, 3, 7, 6}, {0, 2, 6, 4}, {1, 5, 7, 3}};
+      auto corner = [&](int i) {
+        return Vec3(i & 1 ? hi.x : lo.x, i & 2 ? hi.y : lo.y, i & 4 ? hi.z : lo.z);
+      };
+      const int quads[6][4] = {{0, 1, 3, 2}, {4, 6, 7, 5}, {0, 4, 5, 1},
+                               {2, 3, 7, 6}, {0, 2, 6, 4}, {1, 5, 7, 3}};
       for (const auto& q : quads) {
         for (int k = 0; k < 2; ++k) {
           SceneTriangle t;
@@ -471,7 +509,8 @@ Scene enclosure(Enclosure kind, float scale, Vec3 centre) {
 // second-nearest face plane (the nearest is the face it lies on).
 float edge_distance(const Vec3& q, const Vec3& lo, const Vec3& hi) {
   float d[6];
-  for (int i = 0; i < 3; ++i) d[2 * i] = std::abs(q[i] - lo[i]), d[2 * i + 1] = std::abs(q[i] - hi[i]);
+  for (int i = 0; i < 3; ++i)
+    d[2 * i] = std::abs(q[i] - lo[i]), d[2 * i + 1] = std::abs(q[i] - hi[i]);
   std::sort(d, d + 6);
   return d[1];
 }
@@ -520,7 +559,9 @@ void random_walk(Enclosure kind, float scale, Vec3 centre, uint64_t seed) {
         const double cos_theta = std::max(std::abs(chord) / (2.0 * scale), 1e-3);
         const double e = glm::length(h.hit.p_error) + glm::length(n.hit.p_error);
         if (std::abs(n.hit.t - chord) > 4.0 * e / cos_theta + 1e-6 * scale) {
-          if (bad_chords < 3) UNSCOPED_INFO("t " << n.hit.t << " chord " << chord << " e " << e << " cos " << cos_theta);
+          if (bad_chords < 3)
+            UNSCOPED_INFO("t " << n.hit.t << " chord " << chord << " e " << e << " cos "
+                               << cos_theta);
           ++bad_chords;
         }
       } else if (glm::dot(n.hit.ng, h.hit.ng) > 0.5f) {
@@ -546,7 +587,8 @@ TEST_CASE("spawned rays never re-hit their own surface in tiny and far enclosure
   const struct {
     float scale;
     Vec3 centre;
-  } cases[] = {{1e-5f, Vec3(0.0f)}, {1e-5f, Vec3(0.3f, -0.2f, 0.1f)}, {1.0f, Vec3(3e4f, -3e4f, 3e4f)}};
+  } cases[] = {
+      {1e-5f, Vec3(0.0f)}, {1e-5f, Vec3(0.3f, -0.2f, 0.1f)}, {1.0f, Vec3(3e4f, -3e4f, 3e4f)}};
   uint64_t seed = 1;
   for (const auto& c : cases)
     for (Enclosure k : {Enclosure::Box, Enclosure::Mesh, Enclosure::Sphere, Enclosure::RotatedBox})

@@ -17,11 +17,14 @@ int main(int argc, char** argv) {
   return ris::guarded_main(program, [&] {
     ris::RenderOptions opt;
     std::string aov_name = "shaded", pixel_name = "area";
-    ris::Cli cli(program, "Ray casting: the POV-Ray camera, the closest hit, and AOVs (one sample per pixel).");
+    ris::Cli cli(
+        program,
+        "Ray casting: the POV-Ray camera, the closest hit, and AOVs (one sample per pixel).");
     cli.add_choice("aov", {"shaded", "normal", "albedo", "depth"}, &aov_name,
                    "what a hit shows (default shaded: an eye light)");
-    cli.add_choice("pixel", {"area", "centre"}, &pixel_name,
-                   "film position: uniform over the pixel (default, the measuring equation) or its centre");
+    cli.add_choice(
+        "pixel", {"area", "centre"}, &pixel_name,
+        "film position: uniform over the pixel (default, the measuring equation) or its centre");
     cli.add_render_options(&opt);
     cli.parse(argc, argv);
     if (!opt.spp_given) opt.spp = 1;  // ray casting: one sample per pixel by default
@@ -46,9 +49,13 @@ int main(int argc, char** argv) {
     const ris::World world(scene, opt.threads);
     for (const std::string& w : world.warnings()) std::cerr << w << "\n";
 
-    ris::ch01::RayCaster caster{world, scene.camera, opt.width, opt.height, *ris::ch01::parse_aov(aov_name),
-                                pixel_name == "centre" ? ris::ch01::PixelSampling::Centre
-                                                       : ris::ch01::PixelSampling::Area};
+    ris::ch01::RayCaster caster{
+        world,
+        scene.camera,
+        opt.width,
+        opt.height,
+        *ris::ch01::parse_aov(aov_name),
+        pixel_name == "centre" ? ris::ch01::PixelSampling::Centre : ris::ch01::PixelSampling::Area};
     ris::install_interrupt_handler();
     ris::RenderSettings rs = ris::render_settings(opt);
     rs.reference = ref ? &*ref : nullptr;

@@ -91,10 +91,14 @@ inline Rgb eye_light(const SurfaceHit& h, const Vec3& dir) {
 // What the closest hit shows for one AOV.
 inline Rgb shade(const SurfaceHit& h, const Ray& ray, Aov aov) {
   switch (aov) {
-    case Aov::Normal: return 0.5f * (h.ns + Vec3(1.0f));
-    case Aov::Albedo: return h.material->albedo;
-    case Aov::Depth: return Rgb(h.hit.t * glm::length(ray.dir));
-    case Aov::Shaded: break;
+    case Aov::Normal:
+      return 0.5f * (h.ns + Vec3(1.0f));
+    case Aov::Albedo:
+      return h.material->albedo;
+    case Aov::Depth:
+      return Rgb(h.hit.t * glm::length(ray.dir));
+    case Aov::Shaded:
+      break;
   }
   return eye_light(h, ray.dir);
 }
