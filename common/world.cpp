@@ -199,8 +199,7 @@ World::World(const Scene& scene, int threads) : scene_(&scene) {
   build_seconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
-const ShapeBase& World::base_of(ShapeRef ref) const {
-  const Scene& s = *scene_;
+const ShapeBase& shape_base(const Scene& s, ShapeRef ref) {
   switch (ref.kind) {
     case ShapeRef::Kind::Sphere:
       return s.spheres[ref.index];
@@ -277,7 +276,7 @@ bool World::intersect(const Ray& ray, SurfaceHit* out) const {
   SurfaceHit& sh = *out;
   sh.hit = h;
   sh.shape = refs_[h.prim];
-  const ShapeBase& base = base_of(sh.shape);
+  const ShapeBase& base = shape_base(*scene_, sh.shape);
   sh.material = &scene_->materials[base.material];
   sh.area_light = base.light;
   sh.emitter = emitter_index_[kind_index(sh.shape.kind)][sh.shape.index];

@@ -51,6 +51,9 @@ struct SurfaceHit {
   bool no_shadow = false;              // the shape casts no shadow (POV no_shadow)
 };
 
+// The common fields (material, motion, light, no_shadow, transform) of the shape ref names.
+const ShapeBase& shape_base(const Scene& scene, ShapeRef ref);
+
 class World {
  public:
   // Builds the trees (threads = 0: all cores; the trees do not depend on it) and measures the
@@ -79,7 +82,6 @@ class World {
     uint32_t prim;  // its Hit::prim id
     bool casts_shadow;
   };
-  const ShapeBase& base_of(ShapeRef ref) const;
   Vec3 shading_normal(const SurfaceHit& sh) const;
   bool intersect_moving_planes(const Ray& ray, bool shadow_only, Hit* hit) const;
 

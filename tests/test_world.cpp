@@ -69,24 +69,6 @@ std::vector<ShapeRef> all_shapes(const Scene& s) {
   return refs;
 }
 
-const ShapeBase& base_of(const Scene& s, ShapeRef r) {
-  switch (r.kind) {
-    case ShapeRef::Kind::Sphere:
-      return s.spheres[r.index];
-    case ShapeRef::Kind::Triangle:
-      return s.triangles[r.index];
-    case ShapeRef::Kind::Box:
-      return s.boxes[r.index];
-    case ShapeRef::Kind::Disc:
-      return s.discs[r.index];
-    case ShapeRef::Kind::Polygon:
-      return s.polygons[r.index];
-    case ShapeRef::Kind::Plane:
-      break;
-  }
-  return s.planes[r.index];
-}
-
 struct BruteHit {
   bool found = false;
   float t = kInfinity;
@@ -96,7 +78,7 @@ BruteHit brute_force(const Scene& s, const std::vector<ShapeRef>& refs, const Ra
                      bool shadow = false) {
   BruteHit best;
   for (ShapeRef r : refs) {
-    if (shadow && base_of(s, r).no_shadow) continue;
+    if (shadow && shape_base(s, r).no_shadow) continue;
     Hit h;
     if (shape_hit(s, r, ray, &h) && h.t < best.t) best = {true, h.t};
   }
@@ -134,7 +116,7 @@ void check_against_brute_force(const Scene& scene, int rays, uint64_t seed) {
         Hit own;
         ok = close_t(sh.hit.t, b.t) && shape_hit(scene, sh.shape, ray, &own) &&
              close_t(own.t, b.t) &&
-             sh.material == &scene.materials[base_of(scene, sh.shape).material] &&
+             sh.material == &scene.materials[shape_base(scene, sh.shape).material] &&
              std::isfinite(sh.ns.x + sh.ns.y + sh.ns.z) && glm::dot(sh.ns, sh.hit.ng) >= 0.0f;
       }
       if (!ok) {
