@@ -1,15 +1,15 @@
 // ch01_ray_casting: one camera ray per pixel sample and its closest hit, shown as an AOV.
 // The idea is in ray_casting.hpp; README.md says what to look at.
-#include <chrono>
 #include <iostream>
+#include <optional>
 #include <string>
 
 #include "chapters/01_ray_casting/ray_casting.hpp"
+#include "common/chapter_scene.hpp"
 #include "common/cli.hpp"
 #include "common/film.hpp"
 #include "common/output.hpp"
 #include "common/render.hpp"
-#include "common/scene/loader.hpp"
 #include "common/world.hpp"
 
 int main(int argc, char** argv) {
@@ -29,21 +29,10 @@ int main(int argc, char** argv) {
     cli.parse(argc, argv);
     if (!opt.spp_given) opt.spp = 1;  // ray casting: one sample per pixel by default
 
-    ris::Scene scene;
-    const auto load_start = std::chrono::steady_clock::now();
-    try {
-      ris::LoadOptions lo;
-      lo.image_width = opt.width;
-      lo.image_height = opt.height;
-      lo.include_dirs = opt.include_dirs;
-      scene = ris::load_scene(opt.scene, lo);
-    } catch (const ris::SceneError& e) {
-      std::cerr << ris::format_scene_error(e);
-      return 2;
-    }
-    const double load_seconds =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - load_start).count();
-    for (const std::string& w : scene.warnings) std::cerr << w << "\n";
+    double load_seconds = 0;
+    std::optional<ris::Scene> loaded = ris::load_chapter_scene(opt, &load_seconds);
+    if (!loaded) return 2;
+    ris::Scene& scene = *loaded;
 
     std::optional<ris::Image> ref = ris::load_reference_or_exit(program, opt);
     const ris::World world(scene, opt.threads);

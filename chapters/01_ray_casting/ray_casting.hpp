@@ -21,6 +21,7 @@
 #include "common/camera.hpp"
 #include "common/render.hpp"
 #include "common/sampler.hpp"
+#include "common/surface_radiance.hpp"
 #include "common/world.hpp"
 
 namespace ris::ch01 {
@@ -84,8 +85,7 @@ inline Rgb eye_light(const SurfaceHit& h, const Vec3& dir) {
   const Material& m = *h.material;
   const Rgb rho = glm::min(m.albedo + m.mirror + m.transmission + Rgb(m.phong_ks), Rgb(1.0f));
   const float cos_theta = std::abs(glm::dot(h.ns, glm::normalize(dir)));
-  const bool emits = m.is_emitter() && (!m.one_sided || h.front_face);
-  return rho * cos_theta + (emits ? m.emission : Rgb(0.0f));
+  return rho * cos_theta + emitted_radiance(h);
 }
 
 // What the closest hit shows for one AOV.

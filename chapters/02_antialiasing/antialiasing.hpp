@@ -35,6 +35,7 @@
 #include "common/filter.hpp"
 #include "common/render.hpp"
 #include "common/sampler.hpp"
+#include "common/surface_radiance.hpp"
 #include "common/world.hpp"
 
 namespace ris::ch02 {
@@ -60,12 +61,6 @@ struct PixelIntegral {
 
 // What a camera ray (unit direction dir) sees: rho |cos theta|, plus the emission on the side the
 // surface emits from.
-inline Rgb hit_radiance(const SurfaceHit& h, const Vec3& dir) {
-  const Material& m = *h.material;
-  const bool emits = m.is_emitter() && (!m.one_sided || h.front_face);
-  return m.albedo * std::abs(glm::dot(h.ns, dir)) + (emits ? m.emission : Rgb(0.0f));
-}
-
 // L(x) of the scene: the pinhole camera ray through film position x and its closest hit.
 struct SceneRadiance {
   const World& world;
@@ -77,7 +72,7 @@ struct SceneRadiance {
     ++ctx.rays;
     SurfaceHit hit;
     if (!world.intersect(ray, &hit)) return Rgb(0.0f);  // POV-Ray's default background: black
-    return hit_radiance(hit, ray.dir);
+    return eye_light_radiance(hit, ray.dir);
   }
 };
 

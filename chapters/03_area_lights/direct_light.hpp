@@ -41,18 +41,13 @@
 #include "common/render.hpp"
 #include "common/sampler.hpp"
 #include "common/shapes/hit.hpp"
+#include "common/surface_radiance.hpp"
 #include "common/world.hpp"
 
 namespace ris::ch03 {
 
 // The emission seen directly along a camera ray: Le on the side the surface emits from
 // (the "emitters seen directly" term, K = 0).
-inline Rgb emitted(const SurfaceHit& h) {
-  const Material& m = *h.material;
-  const bool emits = m.is_emitter() && (!m.one_sided || h.front_face);
-  return emits ? m.emission : Rgb(0.0f);
-}
-
 // The direct light reflected at the hit h toward wo (unit, pointing away from the surface):
 // n_samples light samples, each with its own shadow ray. Adds the shadow rays traced to *rays.
 inline Rgb direct_light(const World& world, const Lights& lights, const SurfaceHit& h,
@@ -103,7 +98,7 @@ struct DirectLighting {
     SurfaceHit hit;
     if (!world.intersect(ray, &hit)) return Rgb(0.0f);  // POV-Ray's default background: black
     const Vec3 wo = -glm::normalize(ray.dir);
-    return emitted(hit) + direct_light(world, lights, hit, wo, light_samples, s, &ctx.rays);
+    return emitted_radiance(hit) + direct_light(world, lights, hit, wo, light_samples, s, &ctx.rays);
   }
 };
 

@@ -1,17 +1,17 @@
 // ch03_area_lights: direct light only, soft shadows; lights chosen by power, points on them by area
 // or by solid angle. The idea is in direct_light.hpp; README.md says what to look at.
-#include <chrono>
 #include <iostream>
+#include <optional>
 #include <stdexcept>
 #include <string>
 
 #include "chapters/03_area_lights/direct_light.hpp"
+#include "common/chapter_scene.hpp"
 #include "common/cli.hpp"
 #include "common/film.hpp"
 #include "common/lights.hpp"
 #include "common/output.hpp"
 #include "common/render.hpp"
-#include "common/scene/loader.hpp"
 #include "common/world.hpp"
 
 int main(int argc, char** argv) {
@@ -30,21 +30,10 @@ int main(int argc, char** argv) {
     cli.add_render_options(&opt);
     cli.parse(argc, argv);
 
-    ris::Scene scene;
-    const auto load_start = std::chrono::steady_clock::now();
-    try {
-      ris::LoadOptions lo;
-      lo.image_width = opt.width;
-      lo.image_height = opt.height;
-      lo.include_dirs = opt.include_dirs;
-      scene = ris::load_scene(opt.scene, lo);
-    } catch (const ris::SceneError& e) {
-      std::cerr << ris::format_scene_error(e);
-      return 2;
-    }
-    const double load_seconds =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - load_start).count();
-    for (const std::string& w : scene.warnings) std::cerr << w << "\n";
+    double load_seconds = 0;
+    std::optional<ris::Scene> loaded = ris::load_chapter_scene(opt, &load_seconds);
+    if (!loaded) return 2;
+    ris::Scene& scene = *loaded;
 
     const ris::LightSamplingMode mode = ris::parse_light_sampling_mode(mode_name);
     ris::Lights lights;

@@ -37,6 +37,7 @@
 #include "common/render.hpp"
 #include "common/sampler.hpp"
 #include "common/sampling.hpp"
+#include "common/surface_radiance.hpp"
 #include "common/world.hpp"
 
 namespace ris::ch04 {
@@ -54,11 +55,6 @@ inline std::optional<BsdfSampling> parse_bsdf_sampling(const std::string& name) 
 inline constexpr int kMaxMirrorBounces = 8;
 
 // The emission seen at a hit: Le on the side(s) the surface emits from.
-inline Rgb emitted_radiance(const SurfaceHit& h) {
-  const Material& m = *h.material;
-  return m.is_emitter() && (!m.one_sided || h.front_face) ? m.emission : Rgb(0.0f);
-}
-
 // The material split into the lobes sampled by the chosen strategy (Lambert and Phong) and the
 // delta lobes the camera path follows (mirror, glass). The Bsdf is the sum of its lobes, so the two
 // parts add up to the whole.

@@ -1,16 +1,16 @@
 // ch05_depth_of_field: the thin lens. Film positions from a pixel filter (chapter 02), lens points
 // on the disc of radius aperture/4, rays towards the plane of focus. The idea is in thin_lens.hpp;
 // README.md says what to look at.
-#include <chrono>
 #include <iostream>
+#include <optional>
 #include <string>
 
 #include "chapters/05_depth_of_field/thin_lens.hpp"
+#include "common/chapter_scene.hpp"
 #include "common/cli.hpp"
 #include "common/film.hpp"
 #include "common/output.hpp"
 #include "common/render.hpp"
-#include "common/scene/loader.hpp"
 #include "common/world.hpp"
 
 int main(int argc, char** argv) {
@@ -27,21 +27,10 @@ int main(int argc, char** argv) {
     cli.add_render_options(&opt);
     cli.parse(argc, argv);
 
-    ris::Scene scene;
-    const auto load_start = std::chrono::steady_clock::now();
-    try {
-      ris::LoadOptions lo;
-      lo.image_width = opt.width;
-      lo.image_height = opt.height;
-      lo.include_dirs = opt.include_dirs;
-      scene = ris::load_scene(opt.scene, lo);
-    } catch (const ris::SceneError& e) {
-      std::cerr << ris::format_scene_error(e);
-      return 2;
-    }
-    const double load_seconds =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - load_start).count();
-    for (const std::string& w : scene.warnings) std::cerr << w << "\n";
+    double load_seconds = 0;
+    std::optional<ris::Scene> loaded = ris::load_chapter_scene(opt, &load_seconds);
+    if (!loaded) return 2;
+    ris::Scene& scene = *loaded;
 
     std::optional<ris::Image> ref = ris::load_reference_or_exit(program, opt);
     const ris::World world(scene, opt.threads);

@@ -30,6 +30,7 @@
 #include "common/filter.hpp"
 #include "common/render.hpp"
 #include "common/sampler.hpp"
+#include "common/surface_radiance.hpp"
 #include "common/world.hpp"
 
 namespace ris::ch05 {
@@ -55,12 +56,6 @@ inline Ray thin_lens_ray(const CameraDesc& cam, int width, int height, Vec2 film
 
 // What a camera ray (unit direction dir) sees: rho |cos theta| plus the emission on the side the
 // surface emits from.
-inline Rgb eye_light_radiance(const SurfaceHit& h, const Vec3& dir) {
-  const Material& m = *h.material;
-  const Rgb le = (m.is_emitter() && (h.front_face || !m.one_sided)) ? m.emission : Rgb(0.0f);
-  return le + m.albedo * std::abs(glm::dot(h.ns, dir));
-}
-
 // L(x, l) of the scene, given the film position; draws the lens sample only when the camera has a
 // lens. Tests call it with their own film positions.
 struct LensRadiance {

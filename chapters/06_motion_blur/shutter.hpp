@@ -29,6 +29,7 @@
 #include "common/render.hpp"
 #include "common/sampler.hpp"
 #include "common/scene/scene.hpp"
+#include "common/surface_radiance.hpp"
 #include "common/world.hpp"
 
 namespace ris::ch06 {
@@ -48,13 +49,6 @@ inline float shutter_time(const Scene& scene, Sampler& sampler, CameraDesc* came
 
 // What a camera ray (unit direction dir) sees: the emission on the side the surface emits from,
 // plus rho |cos theta|.
-inline Rgb first_hit_radiance(const SurfaceHit& h, const Vec3& dir) {
-  const Material& m = *h.material;
-  Rgb l = m.albedo * std::abs(glm::dot(dir, h.ns));
-  if (m.is_emitter() && (h.front_face || !m.one_sided)) l += m.emission;
-  return l;
-}
-
 // L(x, l, t) of the scene for a film position: a time only when something moves, a lens point only
 // when the camera (at that time) has a lens.
 struct ShutterRadiance {
@@ -71,7 +65,7 @@ struct ShutterRadiance {
     ++ctx.rays;
     SurfaceHit hit;
     if (!world.intersect(ray, &hit)) return Rgb(0.0f);
-    return first_hit_radiance(hit, ray.dir);
+    return eye_light_radiance(hit, ray.dir);
   }
 };
 

@@ -1,0 +1,29 @@
+#include "common/chapter_scene.hpp"
+
+#include <chrono>
+#include <iostream>
+
+#include "common/scene/loader.hpp"
+
+namespace ris {
+
+std::optional<Scene> load_chapter_scene(const RenderOptions& opt, double* load_seconds) {
+  const auto start = std::chrono::steady_clock::now();
+  LoadOptions lo;
+  lo.image_width = opt.width;
+  lo.image_height = opt.height;
+  lo.include_dirs = opt.include_dirs;
+  std::optional<Scene> scene;
+  try {
+    scene = load_scene(opt.scene, lo);
+  } catch (const SceneError& e) {
+    std::cerr << format_scene_error(e);
+    return std::nullopt;
+  }
+  if (load_seconds)
+    *load_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  for (const std::string& w : scene->warnings) std::cerr << w << "\n";
+  return scene;
+}
+
+}  // namespace ris
