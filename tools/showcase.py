@@ -105,7 +105,7 @@ CHAPTERS = [
         runs=([Run("reference", ["--sampler", "sobol", "--spp", "1024", "--size", "160x120", "--seed", "7"],
                    scene="scenes/cornell_box.pov", images=["exr", "png"])] +
               [Run(s, ["--sampler", s, "--spp", "64", "--size", "160x120", "--seed", "1",
-                       "--ref", "out/report/ch02_antialiasing/reference.exr"],
+                       "--ref", "{chapter_dir}/reference.exr"],
                    scene="scenes/cornell_box.pov", images=["png"])
                for s in ("random", "stratified", "sobol")] +
               [Run(f"{f}_sobol", ["--sampler", "sobol", "--filter", f, "--spp", "16", "--size", "160x120"],
@@ -125,7 +125,7 @@ CHAPTERS = [
         runs=([Run("reference", ["--spp", "256", "--size", "160x120", "--seed", "7"],
                    scene="scenes/soft_shadow.pov", images=["exr", "png"])] +
               [Run(m, ["--light-sampling", m, "--spp", "32", "--size", "160x120", "--seed", "1",
-                       "--ref", "out/report/ch03_area_lights/reference.exr"],
+                       "--ref", "{chapter_dir}/reference.exr"],
                    scene="scenes/soft_shadow.pov", images=["png"])
                for m in ("area", "solid-angle")] +
               [Run("cornell_box", ["--spp", "16", "--size", "160x120"],
@@ -144,7 +144,7 @@ CHAPTERS = [
         runs=([Run("reference", ["--spp", "256", "--size", "160x120", "--seed", "7"],
                    scene="scenes/glossy.pov", images=["exr", "png"])] +
               [Run(s, ["--bsdf-sampling", s, "--spp", "32", "--size", "160x120", "--seed", "1",
-                       "--ref", "out/report/ch04_glossy/reference.exr"],
+                       "--ref", "{chapter_dir}/reference.exr"],
                    scene="scenes/glossy.pov", images=["png"])
                for s in ("lobe", "cosine", "uniform")]),
     ),
@@ -160,7 +160,7 @@ CHAPTERS = [
         runs=[Run("reference", ["--spp", "256", "--size", "160x120", "--seed", "7"],
                   scene="scenes/dof.pov", images=["exr", "png"]),
               Run("dof_16spp", ["--spp", "16", "--size", "160x120", "--seed", "1",
-                                "--ref", "out/report/ch05_depth_of_field/reference.exr"],
+                                "--ref", "{chapter_dir}/reference.exr"],
                   scene="scenes/dof.pov", images=["png"]),
               Run("pinhole_cornell_box", ["--spp", "16", "--size", "160x120"],
                   scene="scenes/cornell_box.pov", images=["png"])],
@@ -177,7 +177,7 @@ CHAPTERS = [
         runs=[Run("reference", ["--spp", "256", "--size", "160x120", "--seed", "7"],
                   scene="scenes/motion_blur.pov", images=["exr", "png"]),
               Run("motion_blur_16spp", ["--spp", "16", "--size", "160x120", "--seed", "1",
-                                        "--ref", "out/report/ch06_motion_blur/reference.exr"],
+                                        "--ref", "{chapter_dir}/reference.exr"],
                   scene="scenes/motion_blur.pov", images=["png"]),
               Run("static_cornell_box", ["--spp", "16", "--size", "160x120"],
                   scene="scenes/cornell_box.pov", images=["png"])],
@@ -199,7 +199,8 @@ class RunResult:
 def run_one(chapter, run, bin_dir, chapter_dir):
     exe = os.path.join(bin_dir, chapter.binary)
     stats_path = os.path.join(chapter_dir, run.name + ".json")
-    cmd = [exe] + list(run.args) + ["--stats", stats_path]
+    # "{chapter_dir}" in a run's arguments names this chapter's output folder (e.g. its reference).
+    cmd = [exe] + [a.replace("{chapter_dir}", chapter_dir) for a in run.args] + ["--stats", stats_path]
     images = []
     for ext in run.images:
         images.append(os.path.join(chapter_dir, f"{run.name}.{ext}"))
