@@ -52,30 +52,6 @@ float cone_one_minus_cos(const Sphere& sp, const Vec3& x) {
   return one_minus_cos_from_sin2(sp.radius * sp.radius / glm::dot(to_c, to_c));
 }
 
-// The cone the sphere subtends from x (pbrt-v4 Sphere::Sample): the direction uniform in the cone,
-// the point where it meets the sphere by the near root in double (Haines et al., RTG ch. 7). Not
-// Sphere::sample_solid_angle: its float angle at the centre snaps points together for huge
-// spheres seen from close by (r = 1e4 at 1 above: the estimate came out 41% high).
-bool sample_sphere_cone(const Sphere& sp, const Vec3& x, Vec2 u, LightSample* s) {
-  float one_minus_cos_max = cone_one_minus_cos(sp, x);
-  DVec3 to_c = DVec3(sp.center) - DVec3(x);
-  double dc = glm::length(to_c), r = sp.radius;
-  Vec3 wi = glm::normalize(Frame(Vec3(to_c / dc)).to_world(sample_uniform_cone(u, one_minus_cos_max)));
-  DVec3 w(wi);
-  double b = glm::dot(to_c, w);
-  double l = glm::length(to_c - b * w);                     // the line's distance to the centre
-  double disc = std::max(0.0, (r - l) * (r + l));           // 0 at the silhouette (rounding)
-  double t = (dc - r) * (dc + r) / (b + std::sqrt(disc));   // the near root, without cancellation
-  if (!(t > 0.0) || !std::isfinite(t)) return false;
-  DVec3 p = DVec3(x) + t * w;
-  s->p = Vec3(p);
-  s->n = Vec3(glm::normalize(p - DVec3(sp.center)));
-  s->wi = wi;
-  s->dist = static_cast<float>(t);
-  s->pdf_sa = pdf_sa_uniform_cone(one_minus_cos_max);
-  return s->pdf_sa > 0.0f && std::isfinite(s->pdf_sa);
-}
-
 bool inside_box(const Box& b, const Vec3& x) {
   return x.x >= b.lo.x && x.x <= b.hi.x && x.y >= b.lo.y && x.y <= b.hi.y && x.z >= b.lo.z && x.z <= b.hi.z;
 }
@@ -189,7 +165,15 @@ bool Lights::sample_light(const Light& l, const Vec3& x, Vec2 u, LightSample* s)
     }
     case Light::Kind::Sphere:
       if (mode_ == LightSamplingMode::SolidAngle && !inside_sphere(l.sphere, x)) {
-        return sample_sphere_cone(l.sphere, x, u, s);  // every sample is a visible point
+        // Sphere::sample_cone: every sample is a visible point, by the near root in double.
+        Sphere::ConeSample c;
+        if (!l.sphere.sample_cone(x, u, c)) return false;
+        s->p = c.point.p;
+        s->n = c.point.n;
+        s->wi = c.wi;
+        s->dist = c.dist;
+        s->pdf_sa = c.point.pdf;
+        return true;
       }
       break;
     default: break;

@@ -406,6 +406,64 @@ TEST_CASE("cone sampling of a sphere is uniform in solid angle with the exact pd
   }
 }
 
+TEST_CASE("cone sampling of tiny to huge spheres gives exact points and irradiance", "[unit][stability]") {
+  // Seen from ref with the receiver normal towards the centre, uniform cone samples estimate
+  // E = pi sin^2 theta_max (analytic-oracles.md A.2, L = 1), their mean 1 - cos about the axis is
+  // (1 - cos theta_max)/2 (cos uniform on [cos theta_max, 1]), and every point is on the near cap.
+  // The closed forms are in double from the float inputs: 1 - sin^2 = (d - r)(d + r) / d^2.
+  struct Case {
+    Vec3 ref, center;
+    float radius;
+  };
+  Vec3 axis = glm::normalize(Vec3(1, 2, -1));
+  const Case cases[] = {
+      {Vec3(0), Vec3(0, 0, 1), 1e-5f},                                         // r/d = 1e-5
+      {Vec3(0.3f, -0.2f, 0.1f), Vec3(0.3f, -0.2f, 0.1f) + 1e3f * axis, 1e-2f},  // r/d = 1e-5, off axis
+      {Vec3(0.3f, -0.2f, 0.1f), Vec3(0.3f, -0.2f, 0.1f) + 2.5f * axis, 1.0f},   // r/d = 0.4
+      {Vec3(0), Vec3(0, 0, 1e4f + 1.0f), 1e4f},                                // 1 above a huge sphere
+      {Vec3(0), Vec3(0, 0, 1e4f + 1e-2f), 1e4f},                               // 1e-2 above it
+      {Vec3(1, 2, 3), Vec3(1, 2, 3) + (1e4f + 1.0f) * axis, 1e4f},             // the same, off axis
+  };
+  Pcg32 rng(49, 11);
+  const int kN = 100000;
+  for (const Case& k : cases) {
+    Sphere s{k.center, k.radius};
+    DVec3 ref(k.ref), c(s.center), to_c = c - ref;
+    double r = s.radius, dc = glm::length(to_c);
+    double sin2 = sqr(r / dc), cos_max = std::sqrt((dc - r) * (dc + r)) / dc;
+    double one_minus_cos_max = sin2 / (1.0 + cos_max);
+    DVec3 a = to_c / dc;
+    double e = 0, e2 = 0, m = 0, m2 = 0;
+    int off_sphere = 0, hidden = 0;
+    for (int i = 0; i < kN; ++i) {
+      ShapeSample q = s.sample_solid_angle(k.ref, u2(rng));
+      REQUIRE(q.pdf > 0.0f);
+      DVec3 p(q.p);
+      // p is the float rounding of an exact point: |p - exact| <= 2^-24 |p| (plus double rounding).
+      double err = 0x1p-24 * glm::length(p) + 1e-13 * (dc + r);
+      if (!(std::abs(glm::length(p - c) - r) <= err)) ++off_sphere;
+      // On the near cap (p - c).(ref - p) >= 0; moving p by err changes that by err (|ref - p| + r).
+      if (!(glm::dot(p - c, ref - p) >= -err * (glm::length(ref - p) + r))) ++hidden;
+      DVec3 w = glm::normalize(p - ref);
+      double omc = glm::dot(w - a, w - a) / 2.0;  // 1 - cos, without cancellation
+      double v = (1.0 - omc) / double(q.pdf);
+      e += v, e2 += v * v, m += omc, m2 += omc * omc;
+    }
+    double me = e / kN, se_e = std::sqrt(std::max(0.0, e2 / kN - me * me) / (kN - 1));
+    double mm = m / kN, se_m = std::sqrt(std::max(0.0, m2 / kN - mm * mm) / (kN - 1));
+    double exact_e = kPiD * sin2, exact_m = one_minus_cos_max / 2.0;
+    // For tiny cones cos / pdf is nearly constant (se ~ 1e-13 relative), and the float pdf's own
+    // rounding (about 15 float operations from center and radius) dominates: a floor of 16 ulps.
+    double floor_e = 16.0 * 0x1p-24 * exact_e;
+    INFO("r = " << r << ", d = " << dc << ": E " << me << " +- " << se_e << " vs " << exact_e << ", 1 - cos " << mm
+                << " +- " << se_m << " vs " << exact_m);
+    CHECK(off_sphere == 0);
+    CHECK(hidden == 0);
+    CHECK(std::abs(me - exact_e) <= 5.0 * se_e + floor_e);
+    CHECK(std::abs(mm - exact_m) <= 5.0 * se_m);
+  }
+}
+
 TEST_CASE("sampling pdfs integrate to 1", "[unit]") {
   Pcg32 rng(45, 9);
   const int kN = 200000;

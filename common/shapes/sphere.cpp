@@ -1,5 +1,8 @@
 #include "common/shapes/sphere.hpp"
 
+#include <algorithm>
+#include <cmath>
+
 #include "common/sampling.hpp"
 #include "common/shapes/offset.hpp"
 
@@ -58,10 +61,41 @@ ShapeSample Sphere::sample_area(Vec2 u) const {
   return out;
 }
 
+// The cone the sphere subtends from ref (pbrt-v4 Sphere::Sample): a direction uniform in the cone
+// (common/sampling: 1 - cos theta_max without cancellation, so tiny cones need no Taylor branch),
+// then the point where it meets the sphere by the near root in double (Haines et al., RTG ch. 7).
+// Not pbrt's angle at the centre in float: its cos_a near 1 and sin_a = sqrt(1 - cos_a^2) snap
+// points together for huge spheres seen from close by (r = 1e4 at 1 above: E came out 41% high).
+bool Sphere::sample_cone(const Vec3& ref, Vec2 u, ConeSample& out) const {
+  DVec3 to_c = DVec3(center) - DVec3(ref);
+  double dc = glm::length(to_c), r = radius;
+  if (!(dc > r)) return false;
+  // The same float 1 - cos theta_max as pdf_sa (and the lights' pdf), so MIS weights agree bit for bit.
+  Vec3 to_cf = center - ref;
+  float one_minus_cos_max = one_minus_cos_from_sin2(radius * radius / glm::dot(to_cf, to_cf));
+  Vec3 wi = glm::normalize(Frame(Vec3(to_c / dc)).to_world(sample_uniform_cone(u, one_minus_cos_max)));
+  DVec3 w = glm::normalize(DVec3(wi));  // unit in double: the roots below assume |w| = 1
+  double b = glm::dot(to_c, w);
+  double l = glm::length(to_c - b * w);                    // the line's distance to the centre
+  double disc = (r - l) * (r + l);
+  // The near root c / q without cancellation; a float direction just outside the cone (disc < 0 by
+  // rounding) takes the line's closest point to the centre, t = b, where both meet at disc = 0.
+  double t = disc > 0.0 ? (dc - r) * (dc + r) / (b + std::sqrt(disc)) : b;
+  if (!(t > 0.0) || !std::isfinite(t)) return false;
+  // Re-projected onto the sphere (as in intersect); the closest point above lands on the silhouette.
+  DVec3 po = DVec3(ref) + t * w - DVec3(center);
+  po *= r / glm::length(po);
+  out.point.p = Vec3(DVec3(center) + po);
+  out.point.n = Vec3(po / r);
+  out.point.pdf = pdf_sa_uniform_cone(one_minus_cos_max);
+  out.wi = wi;
+  out.dist = static_cast<float>(t);
+  return out.point.pdf > 0.0f && std::isfinite(out.point.pdf);
+}
+
 ShapeSample Sphere::sample_solid_angle(const Vec3& ref, Vec2 u) const {
   Vec3 to_c = center - ref;
-  float dc2 = glm::dot(to_c, to_c);
-  if (dc2 <= radius * radius) {
+  if (glm::dot(to_c, to_c) <= radius * radius) {
     // Inside: area sampling, converted to solid angle.
     ShapeSample s = sample_area(u);
     Vec3 w = s.p - ref;
@@ -69,23 +103,9 @@ ShapeSample Sphere::sample_solid_angle(const Vec3& ref, Vec2 u) const {
     s.pdf = d2 > 0.0f ? area_to_solid_angle(s.pdf, d2, std::abs(glm::dot(s.n, w)) / std::sqrt(d2)) : 0.0f;
     return s;
   }
-  // A direction uniform in the cone (common/sampling: 1 - cos theta_max without cancellation, so
-  // tiny cones need no Taylor branch), then the point of the sphere seen along it, by its angle
-  // alpha at the centre (pbrt-v4 Sphere::Sample).
-  float sin2_max = radius * radius / dc2;
-  float one_minus_cos_max = one_minus_cos_from_sin2(sin2_max);
-  Vec3 w = sample_uniform_cone(u, one_minus_cos_max);
-  float sin2_t = w.x * w.x + w.y * w.y, cos_t = w.z;
-  float cos_a = sin2_t / std::sqrt(sin2_max) + cos_t * safe_sqrt(1.0f - sin2_t / sin2_max);
-  float sin_a = safe_sqrt(1.0f - cos_a * cos_a);
-  float sin_t = std::sqrt(sin2_t);
-  Vec2 dir = sin_t > 0.0f ? Vec2(w.x, w.y) / sin_t : Vec2(1.0f, 0.0f);
-  Frame frame(glm::normalize(to_c));
-  ShapeSample s;
-  s.n = -frame.to_world(Vec3(sin_a * dir.x, sin_a * dir.y, cos_a));
-  s.p = center + radius * s.n;
-  s.pdf = pdf_sa_uniform_cone(one_minus_cos_max);
-  return s;
+  ConeSample c;
+  if (!sample_cone(ref, u, c)) return ShapeSample{ref, Vec3(0.0f, 0.0f, 1.0f), 0.0f};  // pdf 0: reject
+  return c.point;
 }
 
 float Sphere::pdf_sa(const Vec3& ref, const Vec3& wi) const {
