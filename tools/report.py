@@ -62,6 +62,9 @@ def table(header, rows, classes=None, text_columns=()):
     return "\n".join(out)
 
 
+BROWSER_IMAGES = (".png", ".jpg", ".jpeg", ".gif", ".svg", ".webp")
+
+
 def image(path, out_dir, alt):
     rel = os.path.relpath(path, out_dir)
     return f'<figure><img src="{esc(rel)}" alt="{esc(alt)}"><figcaption class="note">{esc(alt)}</figcaption></figure>'
@@ -76,7 +79,11 @@ def generic_section(chapter, runs, out_dir):
                      fmt(s.get("mrays_per_second")), fmt(s.get("nonfinite_samples")),
                      esc(", ".join(s.get("effects", []))), fmt((s.get("error") or {}).get("rmse"))])
         for path in run.images:
-            if os.path.exists(path):
+            if os.path.exists(path) and not path.lower().endswith(BROWSER_IMAGES):
+                # Linear radiance (EXR, PFM, HDR): a download link, not something a browser shows.
+                rel = os.path.relpath(path, out_dir)
+                images.append(f'<p class="note">linear image: <a href="{esc(rel)}">{esc(os.path.basename(path))}</a></p>')
+            elif os.path.exists(path):
                 images.append(image(path, out_dir, f"{chapter.binary} {run.name}"))
             else:
                 images.append(f'<p class="error">run {esc(run.name)} wrote no {esc(os.path.basename(path))}</p>')
