@@ -57,7 +57,7 @@ void add_box(std::vector<Triangle>& out, Vec3 lo, Vec3 hi, bool inward) {
   const int faces[6][4] = {{0, 2, 6, 4}, {1, 5, 7, 3}, {0, 4, 5, 1}, {2, 3, 7, 6}, {0, 1, 3, 2}, {4, 6, 7, 5}};
   for (const auto& f : faces) {
     Vec3 a = corner(f[0]), b = corner(f[1]), c = corner(f[2]), d = corner(f[3]);
-    if (inward) std::swap(b, d);
+    if (!inward) std::swap(b, d);  // the corner order above winds every face to face into the box
     out.push_back({a, b, c});
     out.push_back({a, c, d});
   }
