@@ -12,11 +12,16 @@
 #include "chapters/01_ray_casting/ray_casting.hpp"
 #include "common/film.hpp"
 #include "common/rng.hpp"
+#include "tests/support/chapter_binary.hpp"
 
 using namespace ris;
 using namespace ris::ch01;
 
 namespace {
+
+using ris::test::bin;
+using ris::test::run;
+using ris::test::slurp;
 
 constexpr int kW = 48, kH = 36;
 
@@ -64,20 +69,6 @@ double sphere_t(DVec3 o, DVec3 d, DVec3 c, double r) {
   double b = glm::dot(oc, d), q = glm::dot(oc, oc) - r * r, disc = b * b - q;
   if (disc < 0.0) return -1.0;
   return -b - std::sqrt(disc);
-}
-
-std::string bin(const std::string& name) { return std::string(RIS_BIN_DIR) + "/" + name; }
-
-int run(const std::string& cmd) {
-  int status = std::system((cmd + " > /dev/null 2>&1").c_str());
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
-
-std::string slurp(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
 }
 
 }  // namespace

@@ -16,11 +16,16 @@
 #include "chapters/02_antialiasing/antialiasing.hpp"
 #include "common/film.hpp"
 #include "common/rng.hpp"
+#include "tests/support/chapter_binary.hpp"
 
 using namespace ris;
 using namespace ris::ch02;
 
 namespace {
+
+using ris::test::bin;
+using ris::test::run;
+using ris::test::slurp;
 
 // A 2D "scene": L = 1 on the half-plane n . x < c of the film (x in pixels), 0 elsewhere.
 struct Edge {
@@ -129,13 +134,6 @@ SlopeEstimate measure_slope(SamplerKind kind, const std::vector<double>& spps) {
   for (double s : slopes) mean += s / kGroups;
   for (double s : slopes) var += (s - mean) * (s - mean) / (kGroups - 1);
   return {mean, std::sqrt(var / kGroups)};
-}
-
-std::string bin(const std::string& name) { return std::string(RIS_BIN_DIR) + "/" + name; }
-
-int run(const std::string& cmd) {
-  const int status = std::system((cmd + " > /dev/null 2>&1").c_str());
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
 }  // namespace

@@ -18,10 +18,15 @@
 #include "chapters/03_area_lights/direct_light.hpp"
 #include "common/film.hpp"
 #include "common/scene/loader.hpp"
+#include "tests/support/chapter_binary.hpp"
 
 using namespace ris;
 
 namespace {
+
+using ris::test::bin;
+using ris::test::run;
+using ris::test::slurp;
 
 constexpr int kSize = 16;        // pixels per side of the 2 x 2 floor patch
 constexpr double kAlbedo = 0.5;  // pigment 0.5, diffuse 1
@@ -114,20 +119,6 @@ void check_floor(const Scene& scene, const RenderedFloor& img, const Irradiance&
 
 const char* mode_name(LightSamplingMode m) {
   return m == LightSamplingMode::Area ? "area" : "solid-angle";
-}
-
-std::string bin(const std::string& name) { return std::string(RIS_BIN_DIR) + "/" + name; }
-
-int run(const std::string& cmd) {
-  const int status = std::system((cmd + " > /dev/null 2>&1").c_str());
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
-
-std::string slurp(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
 }
 
 }  // namespace

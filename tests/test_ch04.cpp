@@ -18,11 +18,16 @@
 
 #include "chapters/04_glossy/glossy.hpp"
 #include "common/film.hpp"
+#include "tests/support/chapter_binary.hpp"
 
 using namespace ris;
 using namespace ris::ch04;
 
 namespace {
+
+using ris::test::bin;
+using ris::test::run;
+using ris::test::slurp;
 
 constexpr BsdfSampling kStrategies[] = {BsdfSampling::Lobe, BsdfSampling::Cosine,
                                         BsdfSampling::Uniform};
@@ -134,20 +139,6 @@ Material phong_plate(float n) {
   m.phong_ks = 1.0f;
   m.phong_n = n;
   return m;
-}
-
-std::string bin(const std::string& name) { return std::string(RIS_BIN_DIR) + "/" + name; }
-
-int run(const std::string& cmd) {
-  const int status = std::system((cmd + " > /dev/null 2>&1").c_str());
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
-
-std::string read_text(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
 }
 
 }  // namespace
@@ -317,7 +308,7 @@ TEST_CASE("the ch04 binary renders every scene and rejects bad input", "[analyti
     REQUIRE(
         run(bin("ch04_glossy") + " --bsdf-sampling cosine --bsdf-samples 2 --spp 2 --size 16x12" +
             " --threads 2 --quiet --stats " + stats.string() + " " + entry.path().string()) == 0);
-    const std::string json = read_text(stats);
+    const std::string json = slurp(stats);
     CHECK(json.find("\"program\": \"ch04_glossy\"") != std::string::npos);
     CHECK(json.find("\"bsdf_sampling\": \"cosine\"") != std::string::npos);
     CHECK(json.find("\"bsdf_samples\": 2") != std::string::npos);

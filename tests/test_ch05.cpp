@@ -19,25 +19,16 @@
 #include "common/film.hpp"
 #include "common/rng.hpp"
 #include "common/scene/loader.hpp"
+#include "tests/support/chapter_binary.hpp"
 
 using namespace ris;
 using namespace ris::ch05;
 
 namespace {
 
-std::string bin(const std::string& name) { return std::string(RIS_BIN_DIR) + "/" + name; }
-
-int run(const std::string& cmd) {
-  const int status = std::system((cmd + " > /dev/null 2>&1").c_str());
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
-
-std::string slurp(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
+using ris::test::bin;
+using ris::test::run;
+using ris::test::slurp;
 
 // The example of analytic-oracles.md § A.7 / § E: lens radius r = 0.1 (aperture 0.4), focus at
 // f_d = 5, fov_y = 40 degrees, H = 512. The film is the central kCrop x kCrop pixels of that

@@ -18,25 +18,16 @@
 #include "chapters/06_motion_blur/shutter.hpp"
 #include "common/film.hpp"
 #include "common/scene/loader.hpp"
+#include "tests/support/chapter_binary.hpp"
 
 using namespace ris;
 using namespace ris::ch06;
 
 namespace {
 
-std::string bin(const std::string& name) { return std::string(RIS_BIN_DIR) + "/" + name; }
-
-int run(const std::string& cmd) {
-  const int status = std::system((cmd + " > /dev/null 2>&1").c_str());
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
-
-std::string slurp(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
+using ris::test::bin;
+using ris::test::run;
+using ris::test::slurp;
 
 // The 1-D setup of analytic-oracles.md § A.8 in pixel units: a kW x kH orthographic film whose
 // pixel column u is the world strip x in [u, u+1]; an emitter (Le = 1, no albedo) spanning x in [kA
