@@ -229,14 +229,13 @@ Ray shadow_ray_from(const Vec3& po, float time, const LightSample& ls) {
 }  // namespace
 
 Ray shadow_ray(const Hit& from, const LightSample& ls) {
-  const Vec3 po = offset_ray_origin(from.p, from.p_error, from.ng, ls.p - from.p);
-  return shadow_ray_from(po, from.time, ls);
+  return shadow_ray_from(spawn_origin(from, ls.p - from.p), from.time, ls);
 }
 
 Ray shadow_ray(const Hit& from, const Vec3& x, const Vec3& w_side, const LightSample& ls) {
   const Vec3 to_light = ls.p - from.p;
   const bool reuse = same_offset_side(from.ng, to_light, w_side);
-  const Vec3 po = reuse ? x : offset_ray_origin(from.p, from.p_error, from.ng, to_light);
+  const Vec3 po = reuse ? x : spawn_origin(from, to_light);
   return shadow_ray_from(po, from.time, ls);
 }
 

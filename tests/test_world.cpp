@@ -563,6 +563,44 @@ TEST_CASE("spawned rays never re-hit their own surface in tiny and far enclosure
       random_walk(k, c.scale, c.centre, seed++);
 }
 
+TEST_CASE("extend_ray from the kept origin on wo's side is spawn_ray bit for bit", "[unit]") {
+  // A path vertex keeps x = spawn_origin(hit, wo) (the receiver of its light sample) and extends
+  // the path with extend_ray(hit, x, wo, wi): for a wi on wo's side it reuses x, on the other side
+  // (a refraction) it offsets anew. Both must be the rays spawn_ray(hit, wi) gives, at every scale
+  // of hit point and error bound, including directions in the tangent plane (dot(wi, ng) = 0).
+  Pcg32 rng(11, 0);
+  auto same = [](const Vec3& a, const Vec3& b) { return a.x == b.x && a.y == b.y && a.z == b.z; };
+  int reused = 0, offset = 0, tangent = 0;
+  for (int k = 0; k < 40000; ++k) {
+    const float scale = std::pow(10.0f, float(rng.next_float() * 10.0f - 5.0f));
+    Hit hit;
+    hit.p =
+        scale * Vec3(rng.next_float() * 2 - 1, rng.next_float() * 2 - 1, rng.next_float() * 2 - 1);
+    hit.p_error = gamma_bound(7) * glm::abs(hit.p) * rng.next_float();
+    hit.ng = uniform_sphere(rng);
+    hit.time = rng.next_float();
+    const Vec3 wo = uniform_sphere(rng);
+    Vec3 wi = uniform_sphere(rng);
+    if (k % 8 == 0) {  // exactly in the tangent plane of an axis normal (either sign)
+      const int axis = k / 8 % 3;
+      hit.ng = Vec3(0.0f);
+      hit.ng[axis] = k % 16 == 0 ? 1.0f : -1.0f;
+      wi[axis] = 0.0f;
+      ++tangent;
+    }
+    const Vec3 x = spawn_origin(hit, wo);
+    const Ray plain = spawn_ray(hit, wi), kept = extend_ray(hit, x, wo, wi);
+    (same_offset_side(hit.ng, wi, wo) ? reused : offset)++;
+    CHECK(same(plain.origin, kept.origin));
+    CHECK(same(plain.dir, kept.dir));
+    CHECK(plain.tmax == kept.tmax);
+    CHECK(plain.time == kept.time);
+  }
+  CHECK(reused > 10000);
+  CHECK(offset > 10000);
+  CHECK(tangent > 100);
+}
+
 TEST_CASE("a light's looks_like shape from SDL is seen but casts no shadow", "[unit]") {
   const std::string sdl =
       "#version 3.7;\n"

@@ -80,22 +80,10 @@ inline float bsdf_hit_weight(const MisParams& mis, const Lights& lights, const P
 
 // The receiver point of both strategies at the hit h: p moved robustly to wo's side (the side the
 // non-delta lobes reflect on), so a vertex that lies on an emitter (the furnace's wall) is clearly
-// inside or outside it. Light sampling and the MIS weight of the BSDF hit must use the same point.
-inline Vec3 receiver(const SurfaceHit& h, const Vec3& wo) {
-  return offset_ray_origin(h.hit.p, h.hit.p_error, h.hit.ng, wo);
-}
-
-// The ray that extends the path along wi: from the receiver x when wi leaves on wo's side (a
-// reflection; spawn_ray bit for bit, offset.hpp same_offset_side), else (a refraction) from the hit
-// point offset to the other side.
-inline Ray extend_ray(const SurfaceHit& h, const Vec3& x, const Vec3& wo, const Vec3& wi) {
-  if (!same_offset_side(h.hit.ng, wi, wo)) return spawn_ray(h.hit, wi);
-  Ray r;
-  r.origin = x;
-  r.dir = wi;
-  r.time = h.hit.time;
-  return r;
-}
+// inside or outside it. Light sampling and the MIS weight of the BSDF hit must use the same point;
+// the shadow ray (shadow_ray) and the continuation (extend_ray, shapes/hit.hpp) start from it
+// when they leave on wo's side.
+inline Vec3 receiver(const SurfaceHit& h, const Vec3& wo) { return spawn_origin(h.hit, wo); }
 
 // Next-event estimation at the receiver x of hit h (outgoing direction wo) with its MIS weight:
 // one light sample, one shadow ray. Returns f L |cos| V w_light / p_light (the caller multiplies
@@ -169,7 +157,7 @@ struct PathMis {
       beta *= bs.weight;
       if (max_component(beta) <= 0.0f) break;  // a NaN goes on, to be counted by the film
       prev = PrevVertex{x, bs.pdf_sa, bs.delta};
-      ray = extend_ray(hit, x, wo, bs.wi);
+      ray = extend_ray(hit.hit, x, wo, bs.wi);
     }
     return L;
   }

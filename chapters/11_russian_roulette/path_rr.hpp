@@ -73,28 +73,27 @@ struct PathTracerRR {
     return L;
   }
 
-  // Where vertex h sees the lights from, for light samples and for the MIS pdf of a BSDF hit alike.
-  static Vec3 receiver(const SurfaceHit& h, const Vec3& wo) {
-    return offset_ray_origin(h.hit.p, h.hit.p_error, h.hit.ng, wo);
-  }
+  // Where vertex h sees the lights from, for light samples and for the MIS pdf of a BSDF hit alike:
+  // the hit point moved robustly to wo's side (not hit.p, which rounding may put inside or outside
+  // a sphere light the receiver lies on: lights.hpp). The shadow ray and the continuation start
+  // from it when they leave on wo's side (shadow_ray, extend_ray).
+  static Vec3 receiver(const SurfaceHit& h, const Vec3& wo) { return spawn_origin(h.hit, wo); }
 
-  // The light sample at vertex h (scattering event of a path with throughput 1): f L |cos| / pdf_sa
-  // times the power heuristic against BSDF sampling, when the shadow ray is free.
-  Rgb next_event(const SurfaceHit& h, const Bsdf& bsdf, const Vec3& wo, Sampler& s,
+  // The light sample at the receiver x of vertex h (scattering event of a path of throughput 1):
+  // f L |cos| / pdf_sa times the power heuristic against BSDF sampling, if the shadow ray is free.
+  Rgb next_event(const SurfaceHit& h, const Vec3& x, const Bsdf& bsdf, const Vec3& wo, Sampler& s,
                  uint32_t* rays) const {
     const float u_select = s.get_1d(SampleUse::LightSelect);
     const Vec2 u = s.get_2d(SampleUse::Light);
     LightSample ls;
-    // n_x = 0: two-sided surfaces (and glass) may be lit from either side; eval() says where. The
-    // light is seen from the shadow ray's robust origin on wo's side (not hit.p, which rounding may
-    // put inside or outside a sphere light the receiver lies on: lights.hpp).
-    const Vec3 x = receiver(h, wo);
+    // n_x = 0: two-sided surfaces (and glass) may be lit from either side; eval() says where.
     if (!lights.sample(x, Vec3(0.0f), u_select, u, &ls)) return Rgb(0.0f);
-    const Rgb f = bsdf.eval(wo, ls.wi);
+    float pdf_bsdf = 0.0f;  // the BSDF's pdf of wi, for the weight (one frame change for both)
+    const Rgb f = bsdf.eval(wo, ls.wi, &pdf_bsdf);
     if (max_component(f) <= 0.0f) return Rgb(0.0f);
     ++*rays;
-    if (world.occluded(shadow_ray(h.hit, ls))) return Rgb(0.0f);
-    const float w = ls.delta ? 1.0f : mis_weight_2(mis, ls.pdf_sa, bsdf.pdf_sa(wo, ls.wi));
+    if (world.occluded(shadow_ray(h.hit, x, wo, ls))) return Rgb(0.0f);
+    const float w = ls.delta ? 1.0f : mis_weight_2(mis, ls.pdf_sa, pdf_bsdf);
     return f * ls.L * (bsdf.abs_cos(ls.wi) / ls.pdf_sa * w);
   }
 
@@ -123,7 +122,8 @@ struct PathTracerRR {
 
       // Next-event estimation.
       const Bsdf bsdf(*h.material, h.ns, h.hit.ng);
-      if (bsdf.has_non_delta() && !lights.empty()) L += beta * next_event(h, bsdf, wo, s, rays);
+      const Vec3 x = receiver(h, wo);
+      if (bsdf.has_non_delta() && !lights.empty()) L += beta * next_event(h, x, bsdf, wo, s, rays);
 
       // BSDF sampling: the direction of the continuation.
       BsdfSample bs;
@@ -148,8 +148,8 @@ struct PathTracerRR {
 
       prev_delta = bs.delta;
       prev_pdf_sa = bs.pdf_sa;
-      prev_p = receiver(h, wo);  // the point next_event() sampled the lights from
-      ray = spawn_ray(h.hit, bs.wi);
+      prev_p = x;  // the point next_event() sampled the lights from
+      ray = extend_ray(h.hit, x, wo, bs.wi);
     }
     return L;
   }

@@ -26,11 +26,31 @@ struct Hit {
   bool valid() const { return prim != kNoPrimitive; }
 };
 
+// The origin of the rays that leave the hit on w's side: the hit point moved robustly off its
+// surface (offset.hpp). It depends on w only through its side (same_offset_side), so a path vertex
+// computes it once for wo and reuses it for its shadow ray and its continuation.
+inline Vec3 spawn_origin(const Hit& hit, const Vec3& w) {
+  return offset_ray_origin(hit.p, hit.p_error, hit.ng, w);
+}
+
 // A ray leaving the hit in direction dir (any length).
 inline Ray spawn_ray(const Hit& hit, const Vec3& dir) {
   Ray r;
-  r.origin = offset_ray_origin(hit.p, hit.p_error, hit.ng, dir);
+  r.origin = spawn_origin(hit, dir);
   r.dir = dir;
+  r.tmax = kInfinity;
+  r.time = hit.time;
+  return r;
+}
+
+// spawn_ray(hit, wi) when the origin on wo's side, x = spawn_origin(hit, wo), is at hand (a path
+// vertex keeps it as the receiver of its light sample): a wi on wo's side (a reflection) starts at
+// x, the same bits as spawn_ray gives; a wi on the other side (a refraction) is offset anew.
+inline Ray extend_ray(const Hit& hit, const Vec3& x, const Vec3& wo, const Vec3& wi) {
+  if (!same_offset_side(hit.ng, wi, wo)) return spawn_ray(hit, wi);
+  Ray r;
+  r.origin = x;
+  r.dir = wi;
   r.tmax = kInfinity;
   r.time = hit.time;
   return r;
@@ -49,13 +69,13 @@ inline Ray segment_ray(const Vec3& origin, const Vec3& end, float time) {
 
 // A shadow ray from the hit toward a point.
 inline Ray spawn_ray_to(const Hit& hit, const Vec3& point) {
-  return segment_ray(offset_ray_origin(hit.p, hit.p_error, hit.ng, point - hit.p), point, hit.time);
+  return segment_ray(spawn_origin(hit, point - hit.p), point, hit.time);
 }
 
 // A shadow ray between two surface points, both ends offset off their surfaces.
 inline Ray spawn_ray_to(const Hit& from, const Hit& to) {
-  Vec3 po = offset_ray_origin(from.p, from.p_error, from.ng, to.p - from.p);
-  Vec3 pt = offset_ray_origin(to.p, to.p_error, to.ng, po - to.p);
+  Vec3 po = spawn_origin(from, to.p - from.p);
+  Vec3 pt = spawn_origin(to, po - to.p);
   return segment_ray(po, pt, from.time);
 }
 
