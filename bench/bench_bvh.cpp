@@ -5,7 +5,7 @@
 // faces free space), shadow (surface points to random points on a ceiling light, finite tmax).
 // Both libraries trace the identical ray arrays; only the tracing loop is timed (best of a few
 // repetitions, since the machine is shared). Embree: RTC_BUILD_QUALITY_MEDIUM, rtcIntersect1 and
-// rtcOccluded1. Usage: bench_bvh [--json FILE] [--repeat N] [--layout wide4|binary] [--build-only]
+// rtcOccluded1. Usage: bench_bvh [--json FILE] [--repeat N] [--layout wide8|wide4|binary] [--build-only]
 // [--embree-robust] (--build-only: only the builds, to profile them with perf record;
 // --embree-robust: Embree with RTC_SCENE_FLAG_ROBUST, its watertight triangle test and
 // conservative box tests, the closest match to what our BVH guarantees, to show what that costs).
@@ -14,6 +14,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <map>
 #include <memory>
 #include <ctime>
 #include <cstdio>
@@ -313,7 +314,10 @@ struct SceneResult {
 int main(int argc, char** argv) {
   std::string json_path;
   int repeat = 3;
-  BvhLayout layout = BvhLayout::Wide4;  // the triangle tree's layout (binary: the reference loop)
+  // The triangle tree's layout: by default the fastest this processor runs (binary: the reference loop).
+  BvhLayout layout = fastest_bvh_layout();
+  const std::map<std::string, BvhLayout> layout_names{
+      {"binary", BvhLayout::Binary}, {"wide4", BvhLayout::Wide4}, {"wide8", BvhLayout::Wide8}};
   bool build_only = false;
   bool embree_robust = false;
   for (int i = 1; i < argc; ++i) {
@@ -322,14 +326,14 @@ int main(int argc, char** argv) {
       json_path = argv[++i];
     } else if (a == "--repeat" && i + 1 < argc) {
       repeat = std::max(1, std::atoi(argv[++i]));
-    } else if (a == "--layout" && i + 1 < argc && (argv[i + 1] == std::string("binary") || argv[i + 1] == std::string("wide4"))) {
-      layout = argv[++i] == std::string("binary") ? BvhLayout::Binary : BvhLayout::Wide4;
+    } else if (a == "--layout" && i + 1 < argc && layout_names.count(argv[i + 1])) {
+      layout = layout_names.at(argv[++i]);
     } else if (a == "--build-only") {
       build_only = true;
     } else if (a == "--embree-robust") {
       embree_robust = true;
     } else {
-      std::fprintf(stderr, "usage: bench_bvh [--json FILE] [--repeat N] [--layout wide4|binary] [--build-only] [--embree-robust]\n");
+      std::fprintf(stderr, "usage: bench_bvh [--json FILE] [--repeat N] [--layout wide8|wide4|binary] [--build-only] [--embree-robust]\n");
       return 2;
     }
   }
@@ -343,6 +347,7 @@ int main(int argc, char** argv) {
 #endif
   const int max_threads = 2;
   std::vector<SceneResult> results;
+  BvhLayout bvh_layout = layout;  // as built (wide8 falls back to wide4 without AVX)
   for (BenchScene (*make)() : {sphere_in_room, cornell_spheres}) {
     BenchScene scene = make();
     SceneResult res;
@@ -361,6 +366,7 @@ int main(int argc, char** argv) {
     }
     // Everything the triangle part holds: nodes, groups of four (36 bytes a lane, padding included)
     // and the original id of every lane.
+    bvh_layout = bvh.layout();
     res.bytes_per_triangle = double(bvh.triangle_bytes()) / bvh.triangle_count();
     res.lanes_per_triangle = double(bvh.triangle_slots()) / bvh.triangle_count();
     res.nodes = bvh.node_count();
@@ -422,6 +428,9 @@ int main(int argc, char** argv) {
   }
 
   // The table.
+  std::string layout_name;
+  for (const auto& [name, l] : layout_names)
+    if (l == bvh_layout) layout_name = name;
   for (const SceneResult& r : results) {
     std::printf(
         "\n%s: %zu triangles, %.1f bytes/triangle (leaves in groups of 4: %.3f lanes each)\n",
@@ -429,8 +438,8 @@ int main(int argc, char** argv) {
     std::printf("  build %.3f s (Embree %.3f s, ratio %.2f); CPU %.3f s (Embree %.3f s, ratio %.2f)\n", r.build_seconds,
                 r.embree_build_seconds, have_embree ? r.build_seconds / r.embree_build_seconds : 0.0, r.build_cpu,
                 r.embree_build_cpu, have_embree ? r.build_cpu / r.embree_build_cpu : 0.0);
-    std::printf("  binary tree: SAH cost %.3f, %zu nodes, depth %d; %zu nodes as laid out\n", r.sah_cost, r.binary_nodes,
-                r.depth, r.nodes);
+    std::printf("  binary tree: SAH cost %.3f, %zu nodes, depth %d; %zu nodes as laid out (%s)\n", r.sah_cost,
+                r.binary_nodes, r.depth, r.nodes, layout_name.c_str());
     std::printf("  %-11s %-8s %7s %10s %10s %7s | %10s %10s %7s | %8s\n", "rays", "kind", "threads", "Mrays/s", "Embree",
                 "ratio", "per CPU-s", "Embree", "ratio", "disagree");
     for (const QueryResult& q : r.queries)

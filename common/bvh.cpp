@@ -55,27 +55,37 @@ void traverse(const std::span<const BvhNode> nodes, const RaySlabs& slabs, const
   }
 }
 
-// The same loop over the 4-wide layout (common/bvh4.hpp). A node's four boxes are tested at once.
+// The same loop over the wide layouts (common/bvh_wide.hpp). A node's W boxes are tested at once.
 // One child hit: it is visited next. More: they are sorted by entry distance, the nearest is
 // visited next and the others are pushed farthest first, each with its entry distance, so that a
 // popped entry farther than the closest hit found so far is dropped unopened. Leaves are visited
-// like nodes, as (first, count) entries.
-template <typename LeafFn>
-void traverse4(const std::span<const Bvh4Node> nodes, const RaySlabs& slabs, const float& tmax, LeafFn&& leaf) {
+// like nodes, as (first, count) entries. (Always inlined into traverse4 and traverse8, so that the
+// 8-wide loop is compiled for AVX as a whole.)
+inline int slab_test_wide(const Bvh4Node& node, const RaySlabs& slabs, float tmax, float* t) {
+  return slab_test4(node, slabs, tmax, t);
+}
+RIS_TARGET_AVX inline int slab_test_wide(const Bvh8Node& node, const RaySlabs& slabs, float tmax, float* t) {
+  return slab_test8(node, slabs, tmax, t);
+}
+
+template <typename Node, typename LeafFn>
+[[gnu::always_inline]] inline void traverse_wide(const std::span<const Node> nodes, const RaySlabs& slabs,
+                                                 const float& tmax, LeafFn&& leaf) {
+  constexpr int W = Node::kWidth;
   struct Entry {
     uint32_t index;  // node index, or a leaf's first primitive
     uint32_t count;  // 0 for a node
     float t_enter;
   };
   if (nodes.empty()) return;
-  Entry stack[3 * kStackSize];  // each level pushes at most 3
+  Entry stack[(W - 1) * kStackSize + 1];  // each level leaves at most W - 1 (pushes W, pops one)
   int sp = 0;
   Entry cur{0, 0, 0.0f};
   for (;;) {
     if (cur.count == 0) {
-      const Bvh4Node& node = nodes[cur.index];
-      float t[4];
-      int mask = slab_test4(node, slabs, tmax, t) & (node.inner_mask | node.leaf_mask);
+      const Node& node = nodes[cur.index];
+      alignas(32) float t[W];
+      int mask = slab_test_wide(node, slabs, tmax, t) & (node.inner_mask | node.leaf_mask);
       if (mask != 0) {
         int i = std::countr_zero(static_cast<unsigned>(mask));  // the lowest set bit
         mask &= mask - 1;
@@ -83,19 +93,17 @@ void traverse4(const std::span<const Bvh4Node> nodes, const RaySlabs& slabs, con
           cur = {node.child[i], node.count[i], t[i]};
           continue;
         }
-        // Two to four: insertion sort, nearest last.
-        Entry hit[4];
-        hit[0] = {node.child[i], node.count[i], t[i]};
-        int n = 1;
+        // Two or more: pushed and insertion-sorted in place, nearest on top, which is popped.
+        const int base = sp;
+        stack[sp++] = {node.child[i], node.count[i], t[i]};
         for (; mask != 0; mask &= mask - 1) {
           i = std::countr_zero(static_cast<unsigned>(mask));
           const Entry c{node.child[i], node.count[i], t[i]};
-          int j = n++;
-          for (; j > 0 && hit[j - 1].t_enter < c.t_enter; --j) hit[j] = hit[j - 1];
-          hit[j] = c;
+          int j = sp++;
+          for (; j > base && stack[j - 1].t_enter < c.t_enter; --j) stack[j] = stack[j - 1];
+          stack[j] = c;
         }
-        for (int j = 0; j < n - 1; ++j) stack[sp++] = hit[j];
-        cur = hit[n - 1];
+        cur = stack[--sp];
         continue;
       }
     } else if (leaf(cur.index, cur.count)) {
@@ -106,6 +114,17 @@ void traverse4(const std::span<const Bvh4Node> nodes, const RaySlabs& slabs, con
       cur = stack[--sp];
     } while (cur.t_enter > tmax);
   }
+}
+
+template <typename LeafFn>
+void traverse4(const std::span<const Bvh4Node> nodes, const RaySlabs& slabs, const float& tmax, LeafFn&& leaf) {
+  traverse_wide(nodes, slabs, tmax, leaf);
+}
+// Called only when cpu_has_avx() (the layout Wide8 is chosen only then).
+template <typename LeafFn>
+RIS_TARGET_AVX void traverse8(const std::span<const Bvh8Node> nodes, const RaySlabs& slabs, const float& tmax,
+                              LeafFn&& leaf) {
+  traverse_wide(nodes, slabs, tmax, leaf);
 }
 
 }  // namespace
@@ -119,8 +138,11 @@ Bvh::Bvh(const SceneGeometry& geometry, int threads, BvhLayout layout) : layout_
   BvhTree tree = build_bvh_tree(geometry.triangles, threads, 4);
   tri_count_ = static_cast<uint32_t>(tree.order.size());
   fill_triangle_groups(geometry.triangles, tree, threads);
-  if (layout_ == BvhLayout::Wide4)
-    tri_nodes4_ = collapse_to_bvh4(tree.nodes, threads);
+  if (layout_ == BvhLayout::Wide8 && !cpu_has_avx()) layout_ = BvhLayout::Wide4;
+  if (layout_ == BvhLayout::Wide8)
+    tri_nodes8_ = collapse_to_wide<8>(tree.nodes, threads);
+  else if (layout_ == BvhLayout::Wide4)
+    tri_nodes4_ = collapse_to_wide<4>(tree.nodes, threads);
   else
     tri_nodes_ = std::move(tree.nodes);
   tri_depth_ = tree.depth;
@@ -182,10 +204,15 @@ void Bvh::fill_triangle_groups(const std::vector<Triangle>& triangles, BvhTree& 
 
 size_t Bvh::triangle_bytes() const {
   return tri_nodes_.size() * sizeof(BvhNode) + tri_nodes4_.size() * sizeof(Bvh4Node) +
+         tri_nodes8_.size() * sizeof(Bvh8Node) +
          tri4_.size() * sizeof(Triangle4) + tri_ids_.size() * sizeof(uint32_t);
 }
 
-size_t Bvh::node_count() const { return tri_nodes_.size() + tri_nodes4_.size() + shape_nodes_.size(); }
+size_t Bvh::node_count() const {
+  return tri_nodes_.size() + tri_nodes4_.size() + tri_nodes8_.size() + shape_nodes_.size();
+}
+
+BvhLayout fastest_bvh_layout() { return cpu_has_avx() ? BvhLayout::Wide8 : BvhLayout::Wide4; }
 
 template <bool kAnyHit>
 bool Bvh::trace_triangles(const Ray& ray, float& tmax, uint32_t& best, TriangleHit& best_hit) const {
@@ -213,7 +240,9 @@ bool Bvh::trace_triangles(const Ray& ray, float& tmax, uint32_t& best, TriangleH
     }
     return false;
   };
-  if (layout_ == BvhLayout::Wide4)
+  if (layout_ == BvhLayout::Wide8)
+    traverse8(tri_nodes8_, slabs, tmax, leaf);
+  else if (layout_ == BvhLayout::Wide4)
     traverse4(tri_nodes4_, slabs, tmax, leaf);
   else
     traverse(tri_nodes_, slabs, tmax, leaf);

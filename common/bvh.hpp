@@ -23,8 +23,9 @@
 //
 // Layout: the triangle tree is traced either as built (BvhLayout::Binary, the loop above: the
 // idea, kept as the readable reference) or collapsed into 4-wide nodes whose four boxes are tested
-// in one SSE slab test (BvhLayout::Wide4, the default: the same tree, fewer and wider nodes,
-// common/bvh4.hpp). Both give identical hits (tested).
+// in one SSE slab test (BvhLayout::Wide4), or 8-wide ones tested in one AVX slab test
+// (BvhLayout::Wide8, the default where the processor has AVX, as Embree's BVH8): the same tree,
+// fewer and wider nodes (common/bvh_wide.hpp). All give identical hits (tested).
 //
 // The scene's geometry goes into two trees: one over static triangles (the bulk), whose vertices
 // are copied in leaf order so a leaf reads consecutive memory, and a small one over analytic and
@@ -40,7 +41,7 @@
 // Primitive ids in Hit::prim: triangles [0, T), then shapes [T, T + S), then planes.
 #pragma once
 
-#include "common/bvh4.hpp"
+#include "common/bvh_wide.hpp"
 #include "common/bvh_memory.hpp"
 #include "common/math.hpp"
 #include "common/ray.hpp"
@@ -99,12 +100,15 @@ struct SceneGeometry {
   std::vector<Plane> planes;
 };
 
-enum class BvhLayout { Binary, Wide4 };
+enum class BvhLayout { Binary, Wide4, Wide8 };
+// Wide8 where the processor has AVX, else Wide4 (the hits are the same in every layout).
+BvhLayout fastest_bvh_layout();
 
 class Bvh {
  public:
   Bvh() = default;
-  explicit Bvh(const SceneGeometry& geometry, int threads = 0, BvhLayout layout = BvhLayout::Wide4);
+  // Wide8 without AVX falls back to Wide4 (layout() says which was built).
+  explicit Bvh(const SceneGeometry& geometry, int threads = 0, BvhLayout layout = fastest_bvh_layout());
 
   // The closest hit in (0, ray.tmax) at ray.time; fills every field of hit.
   bool intersect(const Ray& ray, Hit& hit) const;
@@ -134,9 +138,10 @@ class Bvh {
   bool trace_shapes(const Ray& ray, float& tmax, Hit& hit) const;
   bool intersect_primitive(uint32_t shape, const Ray& ray, float tmax, Hit& hit) const;
 
-  BvhLayout layout_ = BvhLayout::Wide4;
+  BvhLayout layout_ = BvhLayout::Wide4;  // the constructor sets it
   BigVector<BvhNode> tri_nodes_;    // Binary layout only
   BigVector<Bvh4Node> tri_nodes4_;  // Wide4 layout only
+  BigVector<Bvh8Node> tri_nodes8_;  // Wide8 layout only
   BigVector<Triangle4> tri4_;       // in leaf order, each leaf a whole number of groups
   BigVector<uint32_t> tri_ids_;     // original index of each lane (padding: ~0u)
   BigVector<BvhNode> shape_nodes_;

@@ -89,11 +89,17 @@ struct Counts {
 
 Counts compare(const SceneGeometry& g, const std::vector<Ray>& rays, BvhLayout layout);
 
-// Trace rays through both, in both layouts of the triangle tree; t must agree exactly, and the
+// Every layout of the triangle tree (Wide8 is built as Wide4 on a processor without AVX).
+constexpr BvhLayout kLayouts[] = {BvhLayout::Wide8, BvhLayout::Wide4, BvhLayout::Binary};
+const char* layout_name(BvhLayout layout) {
+  return layout == BvhLayout::Wide8 ? "wide8" : layout == BvhLayout::Wide4 ? "wide4" : "binary";
+}
+
+// Trace rays through both, in every layout of the triangle tree; t must agree exactly, and the
 // BVH's primitive must itself be hit at t.
 Counts compare(const SceneGeometry& g, const std::vector<Ray>& rays) {
   Counts c;
-  for (BvhLayout layout : {BvhLayout::Wide4, BvhLayout::Binary}) c = compare(g, rays, layout);
+  for (BvhLayout layout : kLayouts) c = compare(g, rays, layout);
   return c;
 }
 
@@ -102,7 +108,7 @@ Counts compare(const SceneGeometry& g, const std::vector<Ray>& rays, BvhLayout l
   BruteForce brute{g};
   Counts c;
   for (const Ray& ray : rays) {
-    INFO("layout " << (layout == BvhLayout::Wide4 ? "wide4" : "binary"));
+    INFO("layout " << layout_name(bvh.layout()));
     Hit hb, hv;
     bool fb = brute.intersect(ray, hb);
     bool fv = bvh.intersect(ray, hv);
@@ -155,13 +161,14 @@ std::vector<Triangle> random_triangles(Pcg32& rng, int n, Vec3 lo, Vec3 hi, floa
 TEST_CASE("bvh nodes are 32 bytes and triangles cost under 128 bytes", "[unit]") {
   STATIC_REQUIRE(sizeof(BvhNode) == 32);
   STATIC_REQUIRE(sizeof(Bvh4Node) == 128);
+  STATIC_REQUIRE(sizeof(Bvh8Node) == 256);
   Pcg32 rng(7, 1);
   SceneGeometry g;
   g.triangles = random_triangles(rng, 20000, Vec3(-1), Vec3(1), 0.02f);
-  for (BvhLayout layout : {BvhLayout::Wide4, BvhLayout::Binary}) {
+  for (BvhLayout layout : kLayouts) {
     Bvh bvh(g, 1, layout);
     double per_tri = double(bvh.triangle_bytes()) / bvh.triangle_count();
-    INFO("layout " << int(layout) << ": bytes per triangle " << per_tri << ", depth " << bvh.depth());
+    INFO("layout " << layout_name(bvh.layout()) << ": bytes per triangle " << per_tri << ", depth " << bvh.depth());
     CHECK(per_tri < 128.0);
     CHECK(bvh.depth() < 64);
   }
@@ -170,9 +177,10 @@ TEST_CASE("bvh nodes are 32 bytes and triangles cost under 128 bytes", "[unit]")
 namespace {
 
 // A random node: boxes anywhere in [-2, 2]^3, some flat or a point, some slots empty.
-Bvh4Node random_node(Pcg32& rng) {
-  Bvh4Node node{};
-  for (int i = 0; i < 4; ++i) {
+template <int W>
+BvhWideNode<W> random_node(Pcg32& rng) {
+  BvhWideNode<W> node{};
+  for (int i = 0; i < W; ++i) {
     const bool empty = rng.next_float() < 0.15f;
     Vec3 a = random_in(rng, Vec3(-2), Vec3(2)), b = random_in(rng, Vec3(-2), Vec3(2));
     for (int k = 0; k < 3; ++k)
@@ -188,56 +196,71 @@ Bvh4Node random_node(Pcg32& rng) {
 
 }  // namespace
 
-// SIMD against scalar: the SSE slab test must give the scalar one's answers bit for bit, on rays
-// with axis-parallel directions (+0 and -0), origins exactly on slab planes (0 * inf = NaN) and
-// inside, on and off flat boxes, with finite and infinite tmax.
-TEST_CASE("the 4-wide slab test equals the scalar one bit for bit", "[unit]") {
+// SIMD against scalar: the SSE (W = 4) and AVX (W = 8) slab tests must give the scalar one's
+// answers bit for bit, on rays with axis-parallel directions (+0 and -0), origins exactly on slab
+// planes (0 * inf = NaN) and inside, on and off flat boxes, with finite and infinite tmax.
+template <int W, typename SlabTest>
+void check_wide_slab_test(SlabTest&& slab_test_simd) {
   Pcg32 rng(23, 5);
   int hits = 0, nan_rays = 0;
   for (int k = 0; k < 20000; ++k) {
-    const Bvh4Node node = random_node(rng);
+    const BvhWideNode<W> node = random_node<W>(rng);
     Vec3 o = random_in(rng, Vec3(-3), Vec3(3)), d = random_dir(rng);
     for (int a = 0; a < 3; ++a) {
       const float u = rng.next_float();
       if (u < 0.15f) d[a] = 0.0f;
       else if (u < 0.3f) d[a] = -0.0f;
-      if (rng.next_float() < 0.2f) o[a] = node.bounds[2 * a + (rng.next_float() < 0.5f)][rng.next_bounded(4)];
+      if (rng.next_float() < 0.2f) o[a] = node.bounds[2 * a + (rng.next_float() < 0.5f)][rng.next_bounded(W)];
     }
     if (!std::isfinite(o.x + o.y + o.z) || d == Vec3(0.0f)) continue;
     const RaySlabs slabs(o, d);
     const float tmax = k % 2 ? kInfinity : 4.0f * rng.next_float();
-    float ts[4], tv[4];
-    const int ms = slab_test4_scalar(node, slabs, tmax, ts), mv = slab_test4(node, slabs, tmax, tv);
+    alignas(32) float ts[W], tv[W];
+    const int ms = slab_test_wide_scalar<W>(node, slabs, tmax, ts), mv = slab_test_simd(node, slabs, tmax, tv);
     INFO("ray " << k);
     REQUIRE(mv == ms);
-    for (int i = 0; i < 4; ++i) REQUIRE(std::bit_cast<uint32_t>(tv[i]) == std::bit_cast<uint32_t>(ts[i]));
+    for (int i = 0; i < W; ++i) REQUIRE(std::bit_cast<uint32_t>(tv[i]) == std::bit_cast<uint32_t>(ts[i]));
     hits += std::popcount(static_cast<unsigned>(ms));
     for (int a = 0; a < 3; ++a) nan_rays += std::isinf(slabs.inv_dir[a]);
   }
   INFO(hits << " box hits, " << nan_rays << " axis-parallel components");
-  CHECK(hits > 1000);
+  CHECK(hits > 250 * W);
   CHECK(nan_rays > 5000);
   // Empty slots are never entered, from anywhere.
-  Bvh4Node empty = random_node(rng);
+  BvhWideNode<W> empty = random_node<W>(rng);
   for (auto& plane : empty.bounds) plane[2] = 0.0f;
   for (int a = 0; a < 3; ++a) empty.bounds[2 * a][2] = kInfinity, empty.bounds[2 * a + 1][2] = -kInfinity;
-  float t[4];
+  alignas(32) float t[W];
   for (Vec3 d : {Vec3(1, 0, 0), Vec3(-0.0f, 1, 0), Vec3(0.3f, -0.4f, 0.5f)})
-    CHECK((slab_test4(empty, RaySlabs(Vec3(0.5f), d), kInfinity, t) & 4) == 0);
+    CHECK((slab_test_simd(empty, RaySlabs(Vec3(0.5f), d), kInfinity, t) & 4) == 0);
+}
+
+TEST_CASE("the 4-wide slab test equals the scalar one bit for bit", "[unit]") {
+  check_wide_slab_test<4>(slab_test4);
+}
+
+TEST_CASE("the 8-wide slab test equals the scalar one bit for bit", "[unit]") {
+  if (!cpu_has_avx()) {
+    WARN("this processor has no AVX: the 8-wide test is never used here, so it is not tested");
+    return;
+  }
+  check_wide_slab_test<8>(slab_test8);
 }
 
 // The collapse keeps the tree: every primitive is in exactly one leaf, every child's box holds the
-// boxes of all that lies below it, and the 4-wide tree has at most half the binary one's nodes.
-TEST_CASE("collapsing to 4-wide nodes keeps every primitive once and every box", "[unit]") {
+// boxes of all that lies below it, and the W-wide tree has at most half the binary one's nodes
+// (W = 4; for W = 8, at most a third of them).
+template <int W>
+void check_collapse() {
   Pcg32 rng(29, 3);
   for (int n : {1, 2, 3, 5, 1000, 20000}) {
     std::vector<Aabb> boxes;
     for (const Triangle& t : random_triangles(rng, n, Vec3(-1), Vec3(1), 0.05f)) boxes.push_back(t.bounds());
     const BvhTree tree = build_bvh_tree(boxes, 1);
-    const BigVector<Bvh4Node> wide = collapse_to_bvh4(tree.nodes);
-    INFO(n << " primitives: " << tree.nodes.size() << " binary nodes, " << wide.size() << " 4-wide");
+    const BigVector<BvhWideNode<W>> wide = collapse_to_wide<W>(tree.nodes);
+    INFO(n << " primitives: " << tree.nodes.size() << " binary nodes, " << wide.size() << " " << W << "-wide");
     REQUIRE(!wide.empty());
-    CHECK(wide.size() <= tree.nodes.size() / 2 + 1);
+    CHECK(wide.size() <= tree.nodes.size() / (W == 4 ? 2 : 3) + 1);
     std::vector<int> seen(n, 0);
     int bad_boxes = 0;
     // (node, the box it must lie in)
@@ -245,8 +268,8 @@ TEST_CASE("collapsing to 4-wide nodes keeps every primitive once and every box",
     while (!todo.empty()) {
       auto [index, outer] = todo.back();
       todo.pop_back();
-      const Bvh4Node& node = wide[index];
-      for (int i = 0; i < 4; ++i) {
+      const BvhWideNode<W>& node = wide[index];
+      for (int i = 0; i < W; ++i) {
         const Aabb box{Vec3(node.bounds[0][i], node.bounds[2][i], node.bounds[4][i]),
                        Vec3(node.bounds[1][i], node.bounds[3][i], node.bounds[5][i])};
         if (node.inner_mask & (1 << i)) {
@@ -269,6 +292,14 @@ TEST_CASE("collapsing to 4-wide nodes keeps every primitive once and every box",
     CHECK(bad_boxes == 0);
     CHECK(std::count(seen.begin(), seen.end(), 1) == n);
   }
+}
+
+TEST_CASE("collapsing to 4-wide nodes keeps every primitive once and every box", "[unit]") {
+  check_collapse<4>();
+}
+
+TEST_CASE("collapsing to 8-wide nodes keeps every primitive once and every box", "[unit]") {
+  check_collapse<8>();
 }
 
 TEST_CASE("bvh equals brute force on random triangle scenes", "[unit]") {
@@ -447,7 +478,7 @@ TEST_CASE("bvh equals brute force on moving primitives at random times", "[unit]
 }
 
 // 150k triangles: the top levels are binned in chunks on all threads, the subtrees below are tasks
-// (of a size that depends on the thread count), and the 4-wide collapse runs its subtrees as tasks
+// (of a size that depends on the thread count), and the 4- and 8-wide collapses run their subtrees as tasks
 // too; the trees must be the same, node for node and byte for byte, for 1, 2 and 4 threads.
 TEST_CASE("bvh build does not depend on the thread count", "[unit]") {
   Pcg32 rng(19, 1);
@@ -457,7 +488,8 @@ TEST_CASE("bvh build does not depend on the thread count", "[unit]") {
   for (const Triangle& t : g.triangles) boxes.push_back(t.bounds());
   const BvhTree t1 = build_bvh_tree(boxes, 1, 4);  // leaves counted in groups of 4, as Bvh does
   REQUIRE(t1.nodes.size() > 30000);
-  const BigVector<Bvh4Node> w1 = collapse_to_bvh4(t1.nodes, 1);
+  const BigVector<Bvh4Node> w1 = collapse_to_wide<4>(t1.nodes, 1);
+  const BigVector<Bvh8Node> e1 = collapse_to_wide<8>(t1.nodes, 1);
   for (int threads : {2, 4}) {
     INFO(threads << " threads");
     // (2 threads: from the triangles directly, the path Bvh takes)
@@ -467,9 +499,12 @@ TEST_CASE("bvh build does not depend on the thread count", "[unit]") {
     REQUIRE(std::memcmp(t1.nodes.data(), t.nodes.data(), t1.nodes.size() * sizeof(BvhNode)) == 0);
     REQUIRE(t1.order == t.order);
     REQUIRE(t1.depth == t.depth);
-    const BigVector<Bvh4Node> w = collapse_to_bvh4(t.nodes, threads);
+    const BigVector<Bvh4Node> w = collapse_to_wide<4>(t.nodes, threads);
     REQUIRE(w1.size() == w.size());
     REQUIRE(std::memcmp(w1.data(), w.data(), w1.size() * sizeof(Bvh4Node)) == 0);
+    const BigVector<Bvh8Node> e = collapse_to_wide<8>(t.nodes, threads);
+    REQUIRE(e1.size() == e.size());
+    REQUIRE(std::memcmp(e1.data(), e.data(), e1.size() * sizeof(Bvh8Node)) == 0);
   }
   Bvh one(g, 1), two(g, 2);
   REQUIRE(one.node_count() == two.node_count());

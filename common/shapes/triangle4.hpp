@@ -112,7 +112,7 @@ inline __m128 splat(float x) { return _mm_set1_ps(x); }
 // The SSE test: the same answer as intersect_triangle4_scalar, bit for bit (tested). With kAnyHit
 // it returns some lane that hits (not always the first), and hit may be left unset.
 template <bool kAnyHit>
-inline int intersect_triangle4(const WatertightRay4& r, const Triangle4& g, int lanes, float tmax,
+[[gnu::always_inline]] inline int intersect_triangle4(const WatertightRay4& r, const Triangle4& g, int lanes, float tmax,
                                TriangleHit& hit) {
   using namespace triangle_detail;
   const int kx = r.ray.kx, ky = r.ray.ky, kz = r.ray.kz;

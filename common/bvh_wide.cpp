@@ -1,6 +1,6 @@
-// bvh4: collapsing the binary tree into 4-wide nodes, and the scalar reference of the 4-box slab
-// test (see bvh4.hpp).
-#include "common/bvh4.hpp"
+// bvh_wide: collapsing the binary tree into W-wide nodes, and the scalar reference of the W-box
+// slab test (see bvh_wide.hpp).
+#include "common/bvh_wide.hpp"
 
 #include "common/bvh.hpp"
 #include "common/bvh_parallel.hpp"
@@ -18,10 +18,11 @@ struct Kid {
   uint32_t node, end;
 };
 
-// The children of the 4-wide node made from binary node b: a leaf root is its own single child;
-// otherwise open the largest inner child until there are four (opening the largest is the SAH's
+// The children of the W-wide node made from binary node b: a leaf root is its own single child;
+// otherwise open the largest inner child until there are W (opening the largest is the SAH's
 // choice: it is the one most rays enter). Returns their number.
-int children_of(const std::span<const BvhNode> bin, Kid b, Kid kids[4]) {
+template <int W>
+int children_of(const std::span<const BvhNode> bin, Kid b, Kid kids[W]) {
   int n = 0;
   if (bin[b.node].count > 0) {
     kids[n++] = b;
@@ -29,7 +30,7 @@ int children_of(const std::span<const BvhNode> bin, Kid b, Kid kids[4]) {
     kids[n++] = {b.node + 1, bin[b.node].offset};
     kids[n++] = {bin[b.node].offset, b.end};
   }
-  while (n < 4) {
+  while (n < W) {
     int open = -1;
     double best = -1.0;
     for (int i = 0; i < n; ++i) {
@@ -45,9 +46,10 @@ int children_of(const std::span<const BvhNode> bin, Kid b, Kid kids[4]) {
 }
 
 // The node over kids: boxes, leaf ranges, masks (inner children's indices are left to the caller).
-Bvh4Node make_node(const std::span<const BvhNode> bin, const Kid kids[4], int n) {
-  Bvh4Node node{};
-  for (int i = 0; i < 4; ++i) {
+template <int W>
+BvhWideNode<W> make_node(const std::span<const BvhNode> bin, const Kid kids[W], int n) {
+  BvhWideNode<W> node{};
+  for (int i = 0; i < W; ++i) {
     for (int a = 0; a < 3; ++a) {
       node.bounds[2 * a][i] = i < n ? bin[kids[i].node].lo[a] : kInfinity;  // empty slot: the empty box
       node.bounds[2 * a + 1][i] = i < n ? bin[kids[i].node].hi[a] : -kInfinity;
@@ -70,14 +72,15 @@ Bvh4Node make_node(const std::span<const BvhNode> bin, const Kid kids[4], int n)
 // function of the thread count, so that the layout is the same for any number of threads).
 constexpr uint32_t kTaskNodes = 8192;
 
+template <int W>
 struct Task {
   Kid root;
-  Slab<Bvh4Node> nodes{nullptr};
+  Slab<BvhWideNode<W>> nodes{nullptr};
   size_t region = 0;  // where its region of the scratch array starts
   uint32_t base = 0;  // where its nodes land in the output
 };
 
-// At most one 4-wide node per binary inner node, plus the root.
+// At most one wide node per binary inner node, plus the root.
 size_t max_nodes(Kid k) { return (k.end - k.node) / 2 + 1; }
 struct Patch {
   uint32_t node, slot, task;  // out[node].child[slot] is the root of that task
@@ -86,18 +89,18 @@ struct Patch {
 // Fills node `at` of out from binary subtree b, and the subtrees below it (depth first). With tasks,
 // inner children of at most kTaskNodes binary nodes become tasks instead (the top levels).
 // Out: a BigVector (the top levels) or a Slab (a task).
-template <typename Out>
-void collapse(const std::span<const BvhNode> bin, Kid b, uint32_t at, Out& out, std::vector<Task>* tasks,
-              std::vector<Patch>* patches) {
-  Kid kids[4];
-  const int n = children_of(bin, b, kids);
-  Bvh4Node node = make_node(bin, kids, n);
-  bool below[4] = {false, false, false, false};
+template <int W, typename Out>
+void collapse(const std::span<const BvhNode> bin, Kid b, uint32_t at, Out& out,
+              std::vector<Task<W>>* tasks, std::vector<Patch>* patches) {
+  Kid kids[W];
+  const int n = children_of<W>(bin, b, kids);
+  BvhWideNode<W> node = make_node<W>(bin, kids, n);
+  bool below[W] = {};
   for (int i = 0; i < n; ++i) {
     if (!(node.inner_mask & (1u << i))) continue;
     if (tasks && kids[i].end - kids[i].node <= kTaskNodes) {
       patches->push_back({at, uint32_t(i), uint32_t(tasks->size())});
-      tasks->push_back(Task{kids[i], {}});
+      tasks->push_back(Task<W>{kids[i], {}});
     } else {
       node.child[i] = static_cast<uint32_t>(out.size());
       out.emplace_back();
@@ -106,42 +109,42 @@ void collapse(const std::span<const BvhNode> bin, Kid b, uint32_t at, Out& out, 
   }
   out[at] = node;
   for (int i = 0; i < n; ++i)
-    if (below[i]) collapse(bin, kids[i], node.child[i], out, tasks, patches);
+    if (below[i]) collapse<W>(bin, kids[i], node.child[i], out, tasks, patches);
 }
 
-}  // namespace
-
-BigVector<Bvh4Node> collapse_to_bvh4(const std::span<const BvhNode> binary, int threads) {
-  BigVector<Bvh4Node> out;
+template <int W>
+BigVector<BvhWideNode<W>> collapse_tree(const std::span<const BvhNode> binary, int threads) {
+  using Node = BvhWideNode<W>;
+  BigVector<Node> out;
   if (binary.empty()) return out;
   // The top levels, then the tasks (each into its own region of a scratch array, its root first,
   // indices relative to the region), then the regions appended in task order with their inner
   // children's indices moved by where they land.
-  std::vector<Task> tasks;
+  std::vector<Task<W>> tasks;
   std::vector<Patch> patches;
   out.emplace_back();
-  collapse(binary, Kid{0, static_cast<uint32_t>(binary.size())}, 0, out, &tasks, &patches);
+  collapse<W>(binary, Kid{0, static_cast<uint32_t>(binary.size())}, 0, out, &tasks, &patches);
   size_t bound = 0;
-  for (Task& t : tasks) t.region = bound, bound += max_nodes(t.root);
-  BigVector<Bvh4Node> scratch(bound);
+  for (Task<W>& t : tasks) t.region = bound, bound += max_nodes(t.root);
+  BigVector<Node> scratch(bound);
   parallel_for(tasks.size(), bvh_thread_count(threads), 1, [&](size_t first, size_t last) {
     for (size_t k = first; k < last; ++k) {
-      Task& t = tasks[k];
-      t.nodes = Slab<Bvh4Node>{scratch.data() + t.region};
+      Task<W>& t = tasks[k];
+      t.nodes = Slab<Node>{scratch.data() + t.region};
       t.nodes.emplace_back();
-      collapse(binary, t.root, 0, t.nodes, nullptr, nullptr);
+      collapse<W>(binary, t.root, 0, t.nodes, nullptr, nullptr);
     }
   });
   size_t total = out.size();
-  for (Task& t : tasks) t.base = static_cast<uint32_t>(total), total += t.nodes.size();
+  for (Task<W>& t : tasks) t.base = static_cast<uint32_t>(total), total += t.nodes.size();
   for (const Patch& p : patches) out[p.node].child[p.slot] = tasks[p.task].base;
   out.resize(total);
   parallel_for(tasks.size(), bvh_thread_count(threads), 1, [&](size_t first, size_t last) {
     for (size_t k = first; k < last; ++k) {
-      const Task& t = tasks[k];
+      const Task<W>& t = tasks[k];
       for (size_t i = 0; i < t.nodes.size(); ++i) {
-        Bvh4Node node = t.nodes[i];
-        for (int c = 0; c < 4; ++c)
+        Node node = t.nodes[i];
+        for (int c = 0; c < W; ++c)
           if (node.inner_mask & (1u << c)) node.child[c] += t.base;
         out[t.base + i] = node;
       }
@@ -150,14 +153,38 @@ BigVector<Bvh4Node> collapse_to_bvh4(const std::span<const BvhNode> binary, int 
   return out;
 }
 
-int slab_test4_scalar(const Bvh4Node& node, const RaySlabs& ray, float tmax, float t_enter[4]) {
+}  // namespace
+
+template <>
+BigVector<Bvh4Node> collapse_to_wide<4>(const std::span<const BvhNode> binary, int threads) {
+  return collapse_tree<4>(binary, threads);
+}
+template <>
+BigVector<Bvh8Node> collapse_to_wide<8>(const std::span<const BvhNode> binary, int threads) {
+  return collapse_tree<8>(binary, threads);
+}
+
+template <int W>
+int slab_test_wide_scalar(const BvhWideNode<W>& node, const RaySlabs& ray, float tmax, float t_enter[W]) {
   int mask = 0;
-  for (int i = 0; i < 4; ++i) {
+  for (int i = 0; i < W; ++i) {
     const Vec3 lo(node.bounds[0][i], node.bounds[2][i], node.bounds[4][i]);
     const Vec3 hi(node.bounds[1][i], node.bounds[3][i], node.bounds[5][i]);
     if (slab_test(lo, hi, ray, tmax, t_enter[i])) mask |= 1 << i;
   }
   return mask;
+}
+
+template int slab_test_wide_scalar<4>(const Bvh4Node&, const RaySlabs&, float, float[4]);
+template int slab_test_wide_scalar<8>(const Bvh8Node&, const RaySlabs&, float, float[8]);
+
+bool cpu_has_avx() {
+#ifdef RIS_BVH8_AVX
+  static const bool has = __builtin_cpu_supports("avx");  // checks the OS's YMM state too
+  return has;
+#else
+  return false;
+#endif
 }
 
 }  // namespace ris
