@@ -215,14 +215,15 @@ size_t Bvh::node_count() const {
 BvhLayout fastest_bvh_layout() { return cpu_has_avx() ? BvhLayout::Wide8 : BvhLayout::Wide4; }
 
 template <bool kAnyHit>
-bool Bvh::trace_triangles(const Ray& ray, float& tmax, uint32_t& best, TriangleHit& best_hit) const {
-  RaySlabs slabs(ray.origin, ray.dir);
+bool Bvh::trace_triangles(const Ray& ray, const RaySlabs& slabs, float& tmax, uint32_t& best,
+                          TriangleHit& best_hit) const {
+  if (tri4_.empty()) return false;
   const WatertightRay wray(ray);
   const WatertightRay4 wray4(wray);
   bool found = false;
   // A leaf's groups in order; within a group the lanes in order (the closest hit of the group,
   // ties to the lowest lane): the same hits as the scalar test on each triangle in leaf order.
-  auto leaf = [&](uint32_t first_slot, uint32_t count) {
+  auto leaf = [&](uint32_t first_slot, uint32_t count) __attribute__((always_inline)) {
     const uint32_t end = first_slot + count;
     for (uint32_t g = first_slot / 4; 4 * g < end; ++g) {
       // The leaf's lanes of this group, [lo, hi).
@@ -259,8 +260,7 @@ bool Bvh::intersect_primitive(uint32_t s, const Ray& ray, float tmax, Hit& hit) 
 }
 
 template <bool kAnyHit>
-bool Bvh::trace_shapes(const Ray& ray, float& tmax, Hit& hit) const {
-  RaySlabs slabs(ray.origin, ray.dir);
+bool Bvh::trace_shapes(const Ray& ray, const RaySlabs& slabs, float& tmax, Hit& hit) const {
   bool found = false;
   traverse(shape_nodes_, slabs, tmax, [&](uint32_t first, uint32_t count) {
     for (uint32_t i = first; i < first + count; ++i) {
@@ -284,7 +284,8 @@ bool Bvh::intersect(const Ray& ray, Hit& hit) const {
   uint32_t best = 0;
   TriangleHit th{};
   bool found = false;
-  if (trace_triangles<false>(ray, tmax, best, th)) {
+  const RaySlabs slabs(ray.origin, ray.dir);  // for both trees
+  if (trace_triangles<false>(ray, slabs, tmax, best, th)) {
     const Triangle tri = tri4_[best / 4].get(best % 4);
     found = true;
     hit.t = th.t;
@@ -294,7 +295,7 @@ bool Bvh::intersect(const Ray& ray, Hit& hit) const {
     hit.prim = tri_ids_[best];
     hit.time = ray.time;
   }
-  if (trace_shapes<false>(ray, tmax, hit)) found = true;
+  if (trace_shapes<false>(ray, slabs, tmax, hit)) found = true;
   for (uint32_t j = 0; j < planes_.size(); ++j) {
     Hit h;
     if (planes_[j].intersect(ray, tmax, h)) {
@@ -311,9 +312,10 @@ bool Bvh::occluded(const Ray& ray) const {
   float tmax = ray.tmax;
   uint32_t best = 0;
   TriangleHit th{};
-  if (trace_triangles<true>(ray, tmax, best, th)) return true;
+  const RaySlabs slabs(ray.origin, ray.dir);
+  if (trace_triangles<true>(ray, slabs, tmax, best, th)) return true;
   Hit h;
-  if (trace_shapes<true>(ray, tmax, h)) return true;
+  if (trace_shapes<true>(ray, slabs, tmax, h)) return true;
   for (const Plane& plane : planes_)
     if (plane.intersect(ray, tmax, h)) return true;
   return false;

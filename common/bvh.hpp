@@ -133,9 +133,10 @@ class Bvh {
   // each leaf's offset its first lane.
   void fill_triangle_groups(const std::vector<Triangle>& triangles, BvhTree& tree, int threads);
   template <bool kAnyHit>
-  bool trace_triangles(const Ray& ray, float& tmax, uint32_t& best, TriangleHit& best_hit) const;
+  bool trace_triangles(const Ray& ray, const RaySlabs& slabs, float& tmax, uint32_t& best,
+                       TriangleHit& best_hit) const;
   template <bool kAnyHit>
-  bool trace_shapes(const Ray& ray, float& tmax, Hit& hit) const;
+  bool trace_shapes(const Ray& ray, const RaySlabs& slabs, float& tmax, Hit& hit) const;
   bool intersect_primitive(uint32_t shape, const Ray& ray, float tmax, Hit& hit) const;
 
   BvhLayout layout_ = BvhLayout::Wide4;  // the constructor sets it
