@@ -6,9 +6,11 @@
 // Both libraries trace the identical ray arrays; only the tracing loop is timed (best of a few
 // repetitions, since the machine is shared). Embree: RTC_BUILD_QUALITY_MEDIUM, rtcIntersect1 and
 // rtcOccluded1. Usage: bench_bvh [--json FILE] [--repeat N] [--layout wide8|wide4|binary] [--build-only]
-// [--embree-robust] (--build-only: only the builds, to profile them with perf record;
-// --embree-robust: Embree with RTC_SCENE_FLAG_ROBUST, its watertight triangle test and
-// conservative box tests, the closest match to what our BVH guarantees, to show what that costs).
+// [--embree-robust] [--embree-config STRING] (--build-only: only the builds, to profile them with
+// perf record; --embree-robust: Embree with RTC_SCENE_FLAG_ROBUST, its watertight triangle test and
+// conservative box tests, the closest match to what our BVH guarantees, to show what that costs;
+// --embree-config: Embree's device configuration, e.g. "isa=sse4.2" for its SSE kernels and BVH4,
+// to compare at the same vector width as our Wide4 layout, or "verbose=1" to see the BVH it builds).
 #include "common/bvh.hpp"
 #include "common/rng.hpp"
 
@@ -219,8 +221,8 @@ struct Embree {
   RTCScene scene = nullptr;
   double build_seconds = 0.0;
 
-  Embree(const std::vector<Triangle>& tris, bool robust) {
-    device = rtcNewDevice(nullptr);
+  Embree(const std::vector<Triangle>& tris, bool robust, const std::string& config) {
+    device = rtcNewDevice(config.empty() ? nullptr : config.c_str());
     if (!device) {
       std::fprintf(stderr, "bench_bvh: Embree device creation failed (error %d)\n", int(rtcGetDeviceError(nullptr)));
       std::exit(1);
@@ -320,6 +322,7 @@ int main(int argc, char** argv) {
       {"binary", BvhLayout::Binary}, {"wide4", BvhLayout::Wide4}, {"wide8", BvhLayout::Wide8}};
   bool build_only = false;
   bool embree_robust = false;
+  std::string embree_config;  // rtcNewDevice's configuration string, e.g. "isa=sse4.2"
   for (int i = 1; i < argc; ++i) {
     std::string a = argv[i];
     if (a == "--json" && i + 1 < argc) {
@@ -332,18 +335,24 @@ int main(int argc, char** argv) {
       build_only = true;
     } else if (a == "--embree-robust") {
       embree_robust = true;
+    } else if (a == "--embree-config" && i + 1 < argc) {
+      embree_config = argv[++i];
     } else {
-      std::fprintf(stderr, "usage: bench_bvh [--json FILE] [--repeat N] [--layout wide8|wide4|binary] [--build-only] [--embree-robust]\n");
+      std::fprintf(stderr,
+                   "usage: bench_bvh [--json FILE] [--repeat N] [--layout wide8|wide4|binary] [--build-only] "
+                   "[--embree-robust] [--embree-config STRING]\n");
       return 2;
     }
   }
 #ifdef RIS_HAVE_EMBREE
   const bool have_embree = true;
   if (embree_robust) std::printf("Embree with RTC_SCENE_FLAG_ROBUST (watertight, conservative)\n");
+  if (!embree_config.empty()) std::printf("Embree device configuration \"%s\"\n", embree_config.c_str());
 #else
   const bool have_embree = false;
   std::printf("Embree 3 was not found at configure time: only our BVH is measured.\n");
   (void)embree_robust;
+  (void)embree_config;
 #endif
   const int max_threads = 2;
   std::vector<SceneResult> results;
@@ -385,7 +394,7 @@ int main(int argc, char** argv) {
     res.embree_build_seconds = kInfinity;
     for (int k = 0; k < repeat; ++k) {
       double c0 = process_cpu_seconds();
-      embree = std::make_unique<Embree>(scene.tris, embree_robust);
+      embree = std::make_unique<Embree>(scene.tris, embree_robust, embree_config);
       res.embree_build_cpu = std::min(res.embree_build_cpu, process_cpu_seconds() - c0);
       res.embree_build_seconds = std::min(res.embree_build_seconds, embree->build_seconds);
     }
