@@ -55,12 +55,7 @@ void traverse(const std::span<const BvhNode> nodes, const RaySlabs& slabs, const
   }
 }
 
-// The same loop over the wide layouts (common/bvh_wide.hpp). A node's W boxes are tested at once.
-// One child hit: it is visited next. More: they are sorted by entry distance, the nearest is
-// visited next and the others are pushed farthest first, each with its entry distance, so that a
-// popped entry farther than the closest hit found so far is dropped unopened. Leaves are visited
-// like nodes, as (first, count) entries. (Always inlined into traverse4 and traverse8, so that the
-// 8-wide loop is compiled for AVX as a whole.)
+// The box test of a wide node, by its width.
 inline int slab_test_wide(const Bvh4Node& node, const RaySlabs& slabs, float tmax, float* t) {
   return slab_test4(node, slabs, tmax, t);
 }
@@ -68,6 +63,12 @@ RIS_TARGET_AVX inline int slab_test_wide(const Bvh8Node& node, const RaySlabs& s
   return slab_test8(node, slabs, tmax, t);
 }
 
+// The same loop over the wide layouts (common/bvh_wide.hpp). A node's W boxes are tested at once.
+// One child hit: it is visited next. More: they are pushed, sorted by entry distance with the
+// nearest on top, and the nearest is popped and visited next; each entry keeps its entry distance,
+// so that a popped entry farther than the closest hit found so far is dropped unopened. Leaves are
+// visited like nodes, as (first, count) entries. (Always inlined into traverse4 and traverse8, so
+// that the 8-wide loop is compiled for AVX as a whole, the leaf test included.)
 template <typename Node, typename LeafFn>
 [[gnu::always_inline]] inline void traverse_wide(const std::span<const Node> nodes, const RaySlabs& slabs,
                                                  const float& tmax, LeafFn&& leaf) {
