@@ -1,6 +1,32 @@
 #include "common/spherical_rectangle.hpp"
 
 namespace ris {
+
+// atan t = t g(t^2) on [0, 1]: g a near-minimax polynomial of degree 9 (mpmath chebyfit of
+// atan(sqrt(s)) / sqrt(s) on s in [0, 1]; |g / that - 1| <= 2.84e-9 with these double
+// coefficients), evaluated by Estrin's scheme (the pairs and the powers s^2, s^4, s^8 side by
+// side, not Horner's chain of nine multiply-adds). The other octants by atan t = pi/2 - atan(1/t)
+// and x -> -x. It replaced libm's float atan2f, three calls deep: 4 % of ch10's time on the
+// Cornell box, polar_angle takes 2 %.
+double polar_angle(double y, double x) {
+  if (!std::isfinite(x) || !std::isfinite(y)) return std::atan2(y, x);
+  const double ax = std::abs(x), ay = std::abs(y);
+  const bool steep = ay > ax;  // beyond 45 degrees from the x axis
+  const double hi = steep ? ay : ax;
+  if (hi == 0.0) return std::atan2(y, x);  // the signed zeros
+  const double t = (steep ? ax : ay) / hi, s = t * t, s2 = s * s, s4 = s2 * s2, s8 = s4 * s4;
+  constexpr double c[10] = {0.9999999971605454,    -0.3333327629198255,   0.19998075281148714,
+                            -0.14260016082820906,  0.10932341501303093,   -0.08349724968301601,
+                            0.05708955593030619,   -0.030351864785781172, 0.010487649254949306,
+                            -0.0017011700640685973};
+  const double g = (c[0] + c[1] * s) + s2 * (c[2] + c[3] * s) +
+                   s4 * ((c[4] + c[5] * s) + s2 * (c[6] + c[7] * s)) + s8 * (c[8] + c[9] * s);
+  double a = t * g;
+  if (steep) a = 0.5 * kPiD - a;
+  if (x < 0.0) a = kPiD - a;
+  return std::copysign(a, y);
+}
+
 namespace {
 
 // Section 3: the reference point's offset d = corner - o in the rectangle's frame. The
@@ -22,10 +48,9 @@ LocalRect local_rect(const DVec3& o, const RectangleFrame& r, const DVec3& z) {
 // is |z0| w h, computed from the edge lengths without cancellation. The two half-angles are added
 // in one atan2: tan(t1 + t2) has sine N (D1 + D2) and cosine D1 D2 - N^2 (both over |..|^2), and
 // t1 + t2 = S / 2 < pi, so atan2 gives it back.
-// The arguments are formed in double; the atan2 itself is taken in float: its relative error
-// (about 1e-7) is that of S, hence of the pdf_sa = 1 / S handed out as a float anyway, and the
-// sampling map scaled by 1 + 1e-7 (phi = u.x S) moves a sample as a change of u.x by 1e-7 would.
-// No cancellation for small S: both arguments keep their relative precision in the conversion.
+// Everything is in double, the atan2 too (polar_angle: a polynomial, relative error below 3e-9,
+// cheaper than libm's float atan2f, which it replaced): S has the relative error of polar_angle.
+// No cancellation for small S: both arguments keep their relative precision.
 // r00 and r01 (the lengths of v00 and v01) are returned for the sampling setup.
 double solid_angle_local(const LocalRect& l, double width, double height, double* r00_out = nullptr,
                          double* r01_out = nullptr) {
@@ -39,8 +64,7 @@ double solid_angle_local(const LocalRect& l, double width, double height, double
   const double d1 = r00 * r10 * r11 + dot(l.x0, l.y0, l.x1, l.y0) * r11 + d00_11 * r10 + dot(l.x1, l.y0, l.x1, l.y1) * r00;
   const double d2 = r00 * r11 * r01 + d00_11 * r01 + dot(l.x0, l.y0, l.x0, l.y1) * r11 + dot(l.x1, l.y1, l.x0, l.y1) * r00;
   const double n = std::abs(l.z0) * width * height;
-  const float half = std::atan2(static_cast<float>(n * (d1 + d2)), static_cast<float>(d1 * d2 - n * n));
-  return std::max(0.0, 2.0 * static_cast<double>(half));
+  return std::max(0.0, 2.0 * polar_angle(n * (d1 + d2), d1 * d2 - n * n));
 }
 
 }  // namespace
@@ -112,7 +136,8 @@ Vec3 SphericalRectangle::sample(Vec2 u) const {
   // Section 4.1: the x coordinate whose column [x0, xu] has solid angle u.x S, from
   // au = phi + k, phi = u.x S: (cos au, sin au) is (cos k, sin k) rotated by phi, with
   // 1 - cos phi = 2 sin^2(phi / 2). A float sincos is enough: its relative error (1e-7) moves
-  // the sample by 1e-7 of phi, as a change of u.x by 1e-7 would.
+  // the sample by 1e-7 of phi, as a change of u.x by 1e-7 would. (A double polynomial in its
+  // place measured no faster: libm's sincosf is a short FMA kernel, unlike its atan2f.)
   const double phi = double(u.x) * solid_angle_;
   const float half = static_cast<float>(0.5 * phi);
   const double sh = std::sin(half), ch = std::cos(half);

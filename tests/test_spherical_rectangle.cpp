@@ -29,10 +29,34 @@ double rectangle_solid_angle(const DVec3& o, const DVec3& corner, const DVec3& e
 
 }  // namespace
 
+TEST_CASE("polar_angle is atan2 to a relative 3e-9 in every octant", "[unit][ch03]") {
+  // Random directions at every ratio |y / x| from 1e-12 to 1e12 and every sign, and the axes and
+  // diagonals exactly: against libm's double atan2 (correctly rounded to within an ulp or so).
+  Pcg32 rng(3, 0);
+  double worst = 0.0;
+  for (int k = 0; k < 200000; ++k) {
+    const double ratio = std::pow(10.0, 24.0 * rng.next_double() - 12.0);
+    const double scale = std::pow(10.0, 60.0 * rng.next_double() - 30.0);
+    const double x = (rng.next_float() < 0.5f ? -scale : scale);
+    const double y = (rng.next_float() < 0.5f ? -ratio : ratio) * scale;
+    const double ref = std::atan2(y, x);
+    worst = std::max(worst, std::abs(polar_angle(y, x) - ref) / std::abs(ref));
+  }
+  INFO("worst relative error " << worst);
+  CHECK(worst <= 3e-9);
+  CHECK(worst > 1e-10);  // the polynomial is not exact: a measured bound, not a vacuous one
+  for (double x : {-2.0, -0.0, 0.0, 2.0})
+    for (double y : {-2.0, -0.0, 0.0, 2.0}) {
+      INFO("x " << x << " y " << y);
+      CHECK(polar_angle(y, x) == Approx(std::atan2(y, x)).epsilon(3e-9).margin(0.0));
+      CHECK(std::signbit(polar_angle(y, x)) == std::signbit(std::atan2(y, x)));
+    }
+}
+
 TEST_CASE("unit square at distance 1 subtends 0.805432 sr", "[unit][ch03]") {
   SphericalRectangle sr(Vec3(0.0f), Vec3(-0.5f, -0.5f, 1.0f), Vec3(1, 0, 0), Vec3(0, 1, 0));
   CHECK(sr.solid_angle() == Approx(0.805432).epsilon(1e-6));
-  CHECK(sr.solid_angle() == Approx(4.0 * std::asin(0.2)).epsilon(1e-6));
+  CHECK(sr.solid_angle() == Approx(4.0 * std::asin(0.2)).epsilon(1e-8));
   // Seen from below or above, the same.
   SphericalRectangle below(Vec3(0, 0, 2), Vec3(-0.5f, -0.5f, 1.0f), Vec3(1, 0, 0), Vec3(0, 1, 0));
   CHECK(below.solid_angle() == Approx(0.805432).epsilon(1e-6));
@@ -42,10 +66,11 @@ TEST_CASE("spherical rectangle solid angle matches Van Oosterom-Strackee from ti
   struct Case {
     Vec3 o, corner, ex, ey;
   };
-  // Measured relative error (Van Oosterom-Strackee in the rectangle's frame, float atan2): 2e-8 to
-  // 5e-8 in every case below, from 1e-8 sr to within 1e-4 of 2 pi; the reference itself, in the
-  // world frame, has about 1e-16 / S. Cases: a tiny 1e-4 square at distance 1 (1e-8 sr), far,
-  // off-axis, tilted, and a point 1e-3 and 1e-5 above a unit square.
+  // Measured relative error (Van Oosterom-Strackee in the rectangle's frame, polar_angle): 2.7e-9
+  // to 2.9e-9 from 1e-8 sr to 0.03 sr, 6e-12 and 6e-14 within 1e-2 and 1e-4 of 2 pi (the float
+  // atan2 it replaced gave 2e-8 to 5e-8); the reference itself, in the world frame, has about
+  // 1e-16 / S. Cases: a tiny 1e-4 square at distance 1 (1e-8 sr), far, off-axis, tilted, and a
+  // point 1e-3 and 1e-5 above a unit square.
   Case cases[] = {
       {Vec3(0.0f), Vec3(-5e-5f, -5e-5f, 1.0f), Vec3(1e-4f, 0, 0), Vec3(0, 1e-4f, 0)},
       {Vec3(0.0f), Vec3(100.0f, 50.0f, 1000.0f), Vec3(2, 0, 0), Vec3(0, 3, 0)},
@@ -58,7 +83,7 @@ TEST_CASE("spherical rectangle solid angle matches Van Oosterom-Strackee from ti
     double ref = rectangle_solid_angle(DVec3(c.o), DVec3(c.corner), DVec3(c.ex), DVec3(c.ey));
     INFO("reference " << ref << " relative error " << (sr.solid_angle() - ref) / ref);
     CHECK(sr.usable());
-    CHECK(sr.solid_angle() == Approx(ref).epsilon(1e-6));
+    CHECK(sr.solid_angle() == Approx(ref).epsilon(1e-8));
     // The MIS pdf takes the solid angle alone from the light's frame: the very same number.
     CHECK(ris::rectangle_solid_angle(c.o, rectangle_frame(c.corner, c.ex, c.ey)) == sr.solid_angle());
   }
