@@ -411,19 +411,26 @@ int main(int argc, char** argv) {
       bool any = set.kind == "any";
       size_t n = set.rays.size();
       std::vector<float> ours(n), theirs(n, 0.0f);
-      for (int threads = 1; threads <= max_threads; ++threads) {
-        QueryResult q{set.name, set.kind, threads, 0.0, 0.0, 0.0, 0.0, 0};
-        Timing t_ours, t_embree;
-        for (int k = 0; k < repeat; ++k) {
-          timed_parallel(n, threads, t_ours, [&](size_t a, size_t b) { trace_ours(bvh, set.rays, any, a, b, ours); });
+      // The repetitions go round all thread counts and both libraries in turn, so that a drift
+      // of the machine's speed (a shared VM's vCPUs) touches every figure alike; best of each.
+      std::vector<Timing> t_ours(max_threads + 1), t_embree(max_threads + 1);
+      for (int k = 0; k < repeat; ++k) {
+        for (int threads = 1; threads <= max_threads; ++threads) {
+          timed_parallel(n, threads, t_ours[threads],
+                         [&](size_t a, size_t b) { trace_ours(bvh, set.rays, any, a, b, ours); });
 #ifdef RIS_HAVE_EMBREE
-          timed_parallel(n, threads, t_embree, [&](size_t a, size_t b) { embree->trace(set.rays, any, a, b, theirs); });
+          timed_parallel(n, threads, t_embree[threads],
+                         [&](size_t a, size_t b) { embree->trace(set.rays, any, a, b, theirs); });
 #endif
         }
-        q.mrays = n / t_ours.wall * 1e-6;
-        q.cpu_mrays = n / t_ours.cpu * 1e-6;
-        q.embree_mrays = have_embree ? n / t_embree.wall * 1e-6 : 0.0;
-        q.embree_cpu_mrays = have_embree ? n / t_embree.cpu * 1e-6 : 0.0;
+      }
+      for (int threads = 1; threads <= max_threads; ++threads) {
+        QueryResult q{set.name, set.kind, threads, 0.0, 0.0, 0.0, 0.0, 0};
+        const Timing &tq_ours = t_ours[threads], &tq_embree = t_embree[threads];
+        q.mrays = n / tq_ours.wall * 1e-6;
+        q.cpu_mrays = n / tq_ours.cpu * 1e-6;
+        q.embree_mrays = have_embree ? n / tq_embree.wall * 1e-6 : 0.0;
+        q.embree_cpu_mrays = have_embree ? n / tq_embree.cpu * 1e-6 : 0.0;
         // Sanity: the two libraries should agree on nearly every ray (ties at edges aside).
         for (size_t i = 0; have_embree && i < n; ++i) {
           float a = ours[i], b = theirs[i];
@@ -461,8 +468,11 @@ int main(int argc, char** argv) {
           if (p.threads == 1 && p.rays == q.rays)
             // The wall-clock ratio needs two free cores; the per-CPU-second ratio says how much
             // each thread loses to the other (shared caches, memory), whatever else runs.
-            std::printf("  2-thread scaling, %s: %.2fx wall; per CPU-second %.3f of 1 thread (%.2fx on two free cores)\n",
-                        q.rays.c_str(), q.mrays / p.mrays, q.cpu_mrays / p.cpu_mrays, 2.0 * q.cpu_mrays / p.cpu_mrays);
+            std::printf(
+                "  2-thread scaling, %s: %.2fx wall (Embree %.2fx); per CPU-second %.3f of 1 thread (%.2fx on "
+                "two free cores)\n",
+                q.rays.c_str(), q.mrays / p.mrays, have_embree ? q.embree_mrays / p.embree_mrays : 0.0,
+                q.cpu_mrays / p.cpu_mrays, 2.0 * q.cpu_mrays / p.cpu_mrays);
   }
 
   if (!json_path.empty()) {
