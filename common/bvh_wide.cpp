@@ -180,7 +180,9 @@ template int slab_test_wide_scalar<8>(const Bvh8Node&, const RaySlabs&, float, f
 
 bool cpu_has_avx() {
 #ifdef RIS_BVH8_AVX
-  static const bool has = __builtin_cpu_supports("avx");  // checks the OS's YMM state too
+  // (__builtin_cpu_init first: this may run before libgcc's own constructor has, in static
+  // initialisation; __builtin_cpu_supports checks the OS's YMM state too.)
+  static const bool has = (__builtin_cpu_init(), __builtin_cpu_supports("avx"));
   return has;
 #else
   return false;
