@@ -86,8 +86,6 @@ inline int slab_test4_scalar(const Bvh4Node& node, const RaySlabs& ray, float tm
   return slab_test_wide_scalar<4>(node, ray, tmax, t_enter);
 }
 
-constexpr float kSlabFarScale = 1.0f + 2.0f * gamma_bound(3);  // Ize 2013, as in slab_test
-
 inline int slab_test4(const Bvh4Node& node, const RaySlabs& ray, float tmax, float t_enter[4]) {
 #ifdef RIS_BVH4_SSE
   // Per axis, the near plane of all four boxes is lo when the ray runs toward +axis, else hi: the

@@ -13,6 +13,7 @@
 #include "common/rng.hpp"
 #include "common/sampling.hpp"
 #include "common/scene/loader.hpp"
+#include "tests/support/rays.hpp"
 
 using namespace ris;
 
@@ -602,7 +603,6 @@ TEST_CASE("shadow rays from a kept receiver are the plain shadow rays bit for bi
   Lights lights(sc, LightSamplingMode::SolidAngle);
   Pcg32 rng(5, 0);
   int reused = 0, offset = 0;
-  auto same = [](const Vec3& a, const Vec3& b) { return a.x == b.x && a.y == b.y && a.z == b.z; };
   for (int k = 0; k < 20000; ++k) {
     Hit from;
     from.p = Vec3(rng.next_float() * 4 - 2, rng.next_float() * 4 - 2, rng.next_float() * 2 - 1);
@@ -618,10 +618,7 @@ TEST_CASE("shadow rays from a kept receiver are the plain shadow rays bit for bi
       continue;
     const Ray plain = shadow_ray(from, ls), kept = shadow_ray(from, x, w_side, ls);
     (same_offset_side(from.ng, ls.p - from.p, w_side) ? reused : offset)++;
-    CHECK(same(plain.origin, kept.origin));
-    CHECK(same(plain.dir, kept.dir));
-    CHECK(plain.tmax == kept.tmax);
-    CHECK(plain.time == kept.time);
+    test::check_same_ray(plain, kept);
   }
   CHECK(reused > 1000);
   CHECK(offset > 1000);

@@ -12,6 +12,7 @@
 #include "common/rng.hpp"
 #include "common/scene/loader.hpp"
 #include "common/world.hpp"
+#include "tests/support/rays.hpp"
 
 using namespace ris;
 
@@ -569,7 +570,6 @@ TEST_CASE("extend_ray from the kept origin on wo's side is spawn_ray bit for bit
   // (a refraction) it offsets anew. Both must be the rays spawn_ray(hit, wi) gives, at every scale
   // of hit point and error bound, including directions in the tangent plane (dot(wi, ng) = 0).
   Pcg32 rng(11, 0);
-  auto same = [](const Vec3& a, const Vec3& b) { return a.x == b.x && a.y == b.y && a.z == b.z; };
   int reused = 0, offset = 0, tangent = 0;
   for (int k = 0; k < 40000; ++k) {
     const float scale = std::pow(10.0f, float(rng.next_float() * 10.0f - 5.0f));
@@ -591,10 +591,7 @@ TEST_CASE("extend_ray from the kept origin on wo's side is spawn_ray bit for bit
     const Vec3 x = spawn_origin(hit, wo);
     const Ray plain = spawn_ray(hit, wi), kept = extend_ray(hit, x, wo, wi);
     (same_offset_side(hit.ng, wi, wo) ? reused : offset)++;
-    CHECK(same(plain.origin, kept.origin));
-    CHECK(same(plain.dir, kept.dir));
-    CHECK(plain.tmax == kept.tmax);
-    CHECK(plain.time == kept.time);
+    test::check_same_ray(plain, kept);
   }
   CHECK(reused > 10000);
   CHECK(offset > 10000);

@@ -50,19 +50,23 @@ struct RaySlabs {
   }
 };
 
+// The far slab distances are enlarged by this factor (Ize 2013: 1 + 2 gamma(3) covers the rounding
+// of the subtraction and the product), so that rounding never makes a ray miss a box it meets.
+// Every slab test (this one, and the 4- and 8-wide ones of bvh_wide.hpp) uses it.
+constexpr float kSlabFarScale = 1.0f + 2.0f * gamma_bound(3);
+
 // Does the ray segment (0, tmax) meet the box [lo, hi]? When the origin lies exactly on a slab
 // plane of an axis the ray is parallel to, 0 * inf = NaN: the comparisons below are false for NaN, so
 // a NaN never replaces a bound and that axis simply does not restrict the interval (the ray counts as
 // inside the slab, a conservative answer).
 // t_enter receives the entry distance (clamped to 0), for ordering and culling.
 inline bool slab_test(const Vec3& lo, const Vec3& hi, const RaySlabs& r, float tmax, float& t_enter) {
-  constexpr float kFarScale = 1.0f + 2.0f * gamma_bound(3);  // Ize 2013
   float tn_x = ((r.neg[0] ? hi.x : lo.x) - r.origin.x) * r.inv_dir.x;
-  float tf_x = ((r.neg[0] ? lo.x : hi.x) - r.origin.x) * r.inv_dir.x * kFarScale;
+  float tf_x = ((r.neg[0] ? lo.x : hi.x) - r.origin.x) * r.inv_dir.x * kSlabFarScale;
   float tn_y = ((r.neg[1] ? hi.y : lo.y) - r.origin.y) * r.inv_dir.y;
-  float tf_y = ((r.neg[1] ? lo.y : hi.y) - r.origin.y) * r.inv_dir.y * kFarScale;
+  float tf_y = ((r.neg[1] ? lo.y : hi.y) - r.origin.y) * r.inv_dir.y * kSlabFarScale;
   float tn_z = ((r.neg[2] ? hi.z : lo.z) - r.origin.z) * r.inv_dir.z;
-  float tf_z = ((r.neg[2] ? lo.z : hi.z) - r.origin.z) * r.inv_dir.z * kFarScale;
+  float tf_z = ((r.neg[2] ? lo.z : hi.z) - r.origin.z) * r.inv_dir.z * kSlabFarScale;
   float t0 = tn_x > 0.0f ? tn_x : 0.0f;
   float t1 = tf_x < tmax ? tf_x : tmax;
   t0 = tn_y > t0 ? tn_y : t0;
