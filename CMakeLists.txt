@@ -18,6 +18,7 @@ option(RIS_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer"
 option(RIS_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
 option(RIS_TESTS "Build the tests" ON)
 option(RIS_BENCH "Build the benchmarks" ON)
+option(RIS_SIMD "The SSE and AVX kernels (OFF: their scalar references everywhere; ./ris test-scalar)" ON)
 
 add_compile_options(-Wall -Wextra)
 if(RIS_WERROR)
@@ -26,6 +27,9 @@ endif()
 if(CMAKE_BUILD_TYPE STREQUAL "Release")
   # -O2 keeps IEEE semantics (no -ffast-math: the stability suite depends on them).
   add_compile_options(-O2)
+endif()
+if(NOT RIS_SIMD)
+  add_compile_definitions(RIS_NO_SIMD=1)
 endif()
 if(RIS_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)

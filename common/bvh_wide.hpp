@@ -28,11 +28,14 @@
 #include <span>
 #include <type_traits>
 
-#if defined(__SSE2__) || defined(_M_X64)
+// RIS_NO_SIMD (CMake: -DRIS_SIMD=OFF) leaves both out: the scalar code paths, which give the same
+// trees and hits bit for bit (./ris test-scalar renders with both builds and compares the images).
+#if !defined(RIS_NO_SIMD) && (defined(__SSE2__) || defined(_M_X64))
 #include <emmintrin.h>
 #define RIS_BVH4_SSE 1
 #endif
-#if (defined(__GNUC__) || defined(__clang__)) && (defined(__x86_64__) || defined(__i386__))
+#if !defined(RIS_NO_SIMD) && (defined(__GNUC__) || defined(__clang__)) && \
+    (defined(__x86_64__) || defined(__i386__))
 #include <immintrin.h>
 #define RIS_BVH8_AVX 1
 #define RIS_TARGET_AVX __attribute__((target("avx")))

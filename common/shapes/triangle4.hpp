@@ -25,7 +25,8 @@
 
 #include "common/shapes/triangle.hpp"
 
-#if defined(__SSE2__) || defined(_M_X64)
+// RIS_NO_SIMD (CMake: -DRIS_SIMD=OFF) leaves the SSE test out: the scalar reference everywhere.
+#if !defined(RIS_NO_SIMD) && (defined(__SSE2__) || defined(_M_X64))
 #include <emmintrin.h>
 #define RIS_TRIANGLE4_SSE 1
 #endif
