@@ -1,7 +1,11 @@
 // bench_path: the path tracers' speed, camera paths per second (1 path = 1 pixel sample) and rays
 // per second, for ch08 (BSDF sampling only), ch09 (next-event estimation) and ch10 (NEE + MIS) on
 // the same scene, size, spp, depth and thread count (issue 7: ch10 on scenes/cornell_box.pov at
-// --max-depth 10 with 2 threads should reach 3.7 million paths per second).
+// --max-depth 10 with 2 threads should reach 3.7 million paths per second), and for ch11 (ch10
+// with Russian roulette) with SmallVCM's path tracer's choices: a path continues with the
+// probability of its BSDF's largest albedo (--rr albedo, SmallVCM's continuation probability), and
+// then also with the light's points sampled by area as SmallVCM's area lights do (--light-sampling
+// area). SmallVCM itself is no Debian package, so it is not run here (ch10's README has figures).
 //
 // It runs the chapter binaries themselves (beside this one in <build>/bin), as a user would, and
 // reads the render time and counts from their stats JSON ("seconds" excludes loading and the BVH
@@ -56,6 +60,8 @@ std::string load_average() {
 
 struct Best {
   std::string program;
+  std::string args;   // the program's options beyond the common ones
+  std::string label;  // how the tables name it
   bool built = false;
   double seconds = 0, paths_per_second = 0, mrays_per_second = 0, rays_per_path = 0;
   double cpu_seconds = 0, paths_per_cpu_second = 0;
@@ -91,11 +97,20 @@ int main(int argc, char** argv) {
   const std::filesystem::path stats =
       std::filesystem::temp_directory_path() / ("bench_path_" + std::to_string(getpid()) + ".json");
   std::vector<Best> best;
-  for (const char* p : {"ch08_path_tracing", "ch09_next_event", "ch10_path_mis"}) {
+  const char* const programs[][3] = {
+      {"ch08_path_tracing", "", "ch08_path_tracing"},
+      {"ch09_next_event", "", "ch09_next_event"},
+      {"ch10_path_mis", "", "ch10_path_mis"},
+      {"ch11_russian_roulette", "--rr albedo", "ch11 --rr albedo"},
+      {"ch11_russian_roulette", "--rr albedo --light-sampling area", "ch11 albedo, area"},
+  };
+  for (const auto& p : programs) {
     Best b;
-    b.program = p;
-    b.built = std::filesystem::exists(bin_dir / p);
-    if (!b.built) std::printf("bench_path: %s is not built: skipped\n", p);
+    b.program = p[0];
+    b.args = p[1];
+    b.label = p[2];
+    b.built = std::filesystem::exists(bin_dir / b.program);
+    if (!b.built) std::printf("bench_path: %s is not built: skipped\n", b.label.c_str());
     best.push_back(b);
   }
   const std::string load_before = load_average();
@@ -103,7 +118,7 @@ int main(int argc, char** argv) {
     for (Best& b : best) {
       if (!b.built) continue;
       std::filesystem::remove(stats);
-      const std::string cmd = (bin_dir / b.program).string() + " --quiet --size " + size +
+      const std::string cmd = (bin_dir / b.program).string() + " " + b.args + " --quiet --size " + size +
                               " --spp " + spp + " --max-depth " + std::to_string(max_depth) +
                               " --threads " + std::to_string(threads) + " --stats " +
                               stats.string() + " " + scene + " > /dev/null";
@@ -111,7 +126,7 @@ int main(int argc, char** argv) {
       const int status = std::system(cmd.c_str());
       const double cpu = children_cpu_seconds() - cpu0;
       if (status != 0) {
-        std::fprintf(stderr, "bench_path: %s failed\n", b.program.c_str());
+        std::fprintf(stderr, "bench_path: %s failed\n", b.label.c_str());
         continue;
       }
       const std::string j = slurp(stats.string());
@@ -142,7 +157,7 @@ int main(int argc, char** argv) {
               "rays/path", "cpu s", "Mpaths/s x T cpu");
   for (const Best& b : best) {
     if (b.runs == 0) continue;
-    std::printf("%-20s %9.3f %10.3f %9.2f %10.2f %9.3f %16.3f\n", b.program.c_str(), b.seconds,
+    std::printf("%-20s %9.3f %10.3f %9.2f %10.2f %9.3f %16.3f\n", b.label.c_str(), b.seconds,
                 b.paths_per_second * 1e-6, b.mrays_per_second, b.rays_per_path, b.cpu_seconds,
                 b.paths_per_cpu_second * threads * 1e-6);
   }
@@ -155,7 +170,8 @@ int main(int argc, char** argv) {
     bool first = true;
     for (const Best& b : best) {
       if (b.runs == 0) continue;
-      o << (first ? "" : ", ") << "{ \"program\": \"" << b.program << "\", \"seconds\": " << b.seconds
+      o << (first ? "" : ", ") << "{ \"program\": \"" << b.program << "\", \"args\": \"" << b.args
+        << "\", \"seconds\": " << b.seconds
         << ", \"paths_per_second\": " << b.paths_per_second
         << ", \"mrays_per_second\": " << b.mrays_per_second
         << ", \"cpu_seconds\": " << b.cpu_seconds
