@@ -318,8 +318,8 @@ int main(int argc, char** argv) {
   int repeat = 3;
   // The triangle tree's layout: by default the fastest this processor runs (binary: the reference loop).
   BvhLayout layout = fastest_bvh_layout();
-  const std::map<std::string, BvhLayout> layout_names{
-      {"binary", BvhLayout::Binary}, {"wide4", BvhLayout::Wide4}, {"wide8", BvhLayout::Wide8}};
+  std::map<std::string, BvhLayout> layout_names;
+  for (BvhLayout l : {BvhLayout::Binary, BvhLayout::Wide4, BvhLayout::Wide8}) layout_names[bvh_layout_name(l)] = l;
   bool build_only = false;
   bool embree_robust = false;
   std::string embree_config;  // rtcNewDevice's configuration string, e.g. "isa=sse4.2"
@@ -444,9 +444,6 @@ int main(int argc, char** argv) {
   }
 
   // The table.
-  std::string layout_name;
-  for (const auto& [name, l] : layout_names)
-    if (l == bvh_layout) layout_name = name;
   for (const SceneResult& r : results) {
     std::printf(
         "\n%s: %zu triangles, %.1f bytes/triangle (leaves in groups of 4: %.3f lanes each)\n",
@@ -455,7 +452,7 @@ int main(int argc, char** argv) {
                 r.embree_build_seconds, have_embree ? r.build_seconds / r.embree_build_seconds : 0.0, r.build_cpu,
                 r.embree_build_cpu, have_embree ? r.build_cpu / r.embree_build_cpu : 0.0);
     std::printf("  binary tree: SAH cost %.3f, %zu nodes, depth %d; %zu nodes as laid out (%s)\n", r.sah_cost,
-                r.binary_nodes, r.depth, r.nodes, layout_name.c_str());
+                r.binary_nodes, r.depth, r.nodes, bvh_layout_name(bvh_layout));
     std::printf("  %-11s %-8s %7s %10s %10s %7s | %10s %10s %7s | %8s\n", "rays", "kind", "threads", "Mrays/s", "Embree",
                 "ratio", "per CPU-s", "Embree", "ratio", "disagree");
     for (const QueryResult& q : r.queries)

@@ -213,6 +213,10 @@ size_t Bvh::node_count() const {
   return tri_nodes_.size() + tri_nodes4_.size() + tri_nodes8_.size() + shape_nodes_.size();
 }
 
+const char* bvh_layout_name(BvhLayout layout) {
+  return layout == BvhLayout::Wide8 ? "wide8" : layout == BvhLayout::Wide4 ? "wide4" : "binary";
+}
+
 BvhLayout fastest_bvh_layout() { return cpu_has_avx() ? BvhLayout::Wide8 : BvhLayout::Wide4; }
 
 template <bool kAnyHit>

@@ -101,6 +101,8 @@ struct SceneGeometry {
 };
 
 enum class BvhLayout { Binary, Wide4, Wide8 };
+// "binary", "wide4", "wide8": how tests and benchmarks name them.
+const char* bvh_layout_name(BvhLayout layout);
 // Wide8 where the processor has AVX, else Wide4 (the hits are the same in every layout).
 BvhLayout fastest_bvh_layout();
 

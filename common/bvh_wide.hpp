@@ -85,9 +85,6 @@ bool cpu_has_avx();
 // slab_test8 (AVX: call it only when cpu_has_avx()) give bit-identical answers (tested).
 template <int W>
 int slab_test_wide_scalar(const BvhWideNode<W>& node, const RaySlabs& ray, float tmax, float t_enter[W]);
-inline int slab_test4_scalar(const Bvh4Node& node, const RaySlabs& ray, float tmax, float t_enter[4]) {
-  return slab_test_wide_scalar<4>(node, ray, tmax, t_enter);
-}
 
 inline int slab_test4(const Bvh4Node& node, const RaySlabs& ray, float tmax, float t_enter[4]) {
 #ifdef RIS_BVH4_SSE
@@ -111,7 +108,7 @@ inline int slab_test4(const Bvh4Node& node, const RaySlabs& ray, float tmax, flo
   _mm_storeu_ps(t_enter, t0);
   return _mm_movemask_ps(_mm_cmple_ps(t0, t1));  // the sign bits of the four lanes' "t0 <= t1"
 #else
-  return slab_test4_scalar(node, ray, tmax, t_enter);
+  return slab_test_wide_scalar<4>(node, ray, tmax, t_enter);
 #endif
 }
 

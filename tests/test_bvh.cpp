@@ -91,9 +91,6 @@ Counts compare(const SceneGeometry& g, const std::vector<Ray>& rays, BvhLayout l
 
 // Every layout of the triangle tree (Wide8 is built as Wide4 on a processor without AVX).
 constexpr BvhLayout kLayouts[] = {BvhLayout::Wide8, BvhLayout::Wide4, BvhLayout::Binary};
-const char* layout_name(BvhLayout layout) {
-  return layout == BvhLayout::Wide8 ? "wide8" : layout == BvhLayout::Wide4 ? "wide4" : "binary";
-}
 
 // Trace rays through both, in every layout of the triangle tree; t must agree exactly, and the
 // BVH's primitive must itself be hit at t.
@@ -108,7 +105,7 @@ Counts compare(const SceneGeometry& g, const std::vector<Ray>& rays, BvhLayout l
   BruteForce brute{g};
   Counts c;
   for (const Ray& ray : rays) {
-    INFO("layout " << layout_name(bvh.layout()));
+    INFO("layout " << bvh_layout_name(bvh.layout()));
     Hit hb, hv;
     bool fb = brute.intersect(ray, hb);
     bool fv = bvh.intersect(ray, hv);
@@ -168,7 +165,7 @@ TEST_CASE("bvh nodes are 32 bytes and triangles cost under 128 bytes", "[unit]")
   for (BvhLayout layout : kLayouts) {
     Bvh bvh(g, 1, layout);
     double per_tri = double(bvh.triangle_bytes()) / bvh.triangle_count();
-    INFO("layout " << layout_name(bvh.layout()) << ": bytes per triangle " << per_tri << ", depth " << bvh.depth());
+    INFO("layout " << bvh_layout_name(bvh.layout()) << ": bytes per triangle " << per_tri << ", depth " << bvh.depth());
     CHECK(per_tri < 128.0);
     CHECK(bvh.depth() < 64);
   }
