@@ -11,7 +11,7 @@
 // conservative box tests, the closest match to what our BVH guarantees, to show what that costs;
 // --embree-config: Embree's device configuration, e.g. "isa=sse4.2" for its SSE kernels and BVH4,
 // to compare at the same vector width as our Wide4 layout, or "verbose=1" to see the BVH it builds).
-#include "common/bvh.hpp"
+#include "common/bvh/bvh.hpp"
 #include "common/rng.hpp"
 
 #include <atomic>

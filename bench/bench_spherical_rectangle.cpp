@@ -15,8 +15,8 @@
 #include <cstring>
 #include <vector>
 
+#include "common/lights/spherical_rectangle.hpp"
 #include "common/rng.hpp"
-#include "common/spherical_rectangle.hpp"
 
 using namespace ris;
 

@@ -45,7 +45,7 @@
 #include <string>
 #include <vector>
 
-#include "common/bvh.hpp"
+#include "common/bvh/bvh.hpp"
 #include "common/ray.hpp"
 #include "common/scene/scene.hpp"
 #include "common/shapes/hit.hpp"

@@ -1,4 +1,4 @@
-// Tests for common/bsdf (with common/phong and common/fresnel): Lambert's zero-variance weight, the
+// Tests for common/bsdf (with common/bsdf/phong and common/bsdf/fresnel): Lambert's zero-variance weight, the
 // modified Phong albedo table of docs/analytic-oracles.md § A.9, chi-square fits of sample()
 // against pdf_sa(), weight = eval |cos| / pdf, energy bounds, the smooth dielectric (Fresnel
 // against Hecht's forms, total internal reflection, the F-split, Snell's law, the adjoint of Veach
@@ -9,8 +9,8 @@
 #include <optional>
 #include <vector>
 
-#include "common/bsdf.hpp"
-#include "common/fresnel.hpp"
+#include "common/bsdf/bsdf.hpp"
+#include "common/bsdf/fresnel.hpp"
 #include "common/rng.hpp"
 #include "tests/support/chi2.hpp"
 

@@ -3,7 +3,7 @@
 // axis-parallel rays, rays through vertices, moving primitives at random times).
 #include <catch2/catch.hpp>
 
-#include "common/bvh.hpp"
+#include "common/bvh/bvh.hpp"
 #include "common/rng.hpp"
 
 #include <glm/gtc/matrix_transform.hpp>

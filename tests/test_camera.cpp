@@ -1,7 +1,7 @@
 // Tests for common/camera: POV-Ray's ray generation (docs/povray-semantics.md § 5), the thin lens
 // and its circle of confusion (docs/analytic-oracles.md § A.7, § E), the inverse maps, and pinhole
 // importance.
-#include "common/camera.hpp"
+#include "common/camera/camera.hpp"
 #include "common/rng.hpp"
 #include "common/sampling.hpp"
 

@@ -15,7 +15,7 @@
 #include <vector>
 
 #include "chapters/00_monte_carlo/runner.hpp"
-#include "common/mis.hpp"
+#include "common/mis/mis.hpp"
 
 using namespace ris;
 using namespace ris::ch00;
@@ -451,7 +451,7 @@ TEST_CASE("MIS variances match numerical quadrature",
   const double a = -12, b = 12, exact = multi.exact;
   const int kIntervals = 100000;
   for (const NamedRule& r : heuristics_side_by_side()) {
-    // The weights of common/mis.hpp (not the exercise's own): the prediction is independent.
+    // The weights of common/mis/mis.hpp (not the exercise's own): the prediction is independent.
     auto weight = [&](int i, double x, double c) {
       const float q[2] = {float(c * density(0, x)), float(c * density(1, x))};
       return double(ris::mis_weight(r.rule, i, q));
@@ -498,7 +498,7 @@ TEST_CASE("MIS with unequal counts and choice probabilities matches its quadratu
   // that is forgotten, or weights on the pdfs alone, change the mean or the variance. Per call:
   //   multi-sample  sum_i (1/n_i) [ integral w_i^2 f^2 / p_i - (integral w_i f)^2 ]
   //   one-sample    integral sum_i w_i^2 f^2 / (c_i p_i) - I^2      (one sample a call)
-  // by Simpson's rule with the weights of common/mis.hpp.
+  // by Simpson's rule with the weights of common/mis/mis.hpp.
   const Mixture g = peak_g(), h = peak_h();
   const std::vector<Strategy<double>> both = {mixture_pdf(g), mixture_pdf(h)};
   const Integrand<double> f = [&](const double& x) { return mixture_density(g, x) * mixture_density(h, x); };

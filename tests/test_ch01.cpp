@@ -10,7 +10,7 @@
 #include <string>
 
 #include "chapters/01_ray_casting/ray_casting.hpp"
-#include "common/film.hpp"
+#include "common/image/film.hpp"
 #include "common/rng.hpp"
 #include "tests/support/chapter_binary.hpp"
 

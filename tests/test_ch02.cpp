@@ -14,7 +14,7 @@
 #include <vector>
 
 #include "chapters/02_antialiasing/antialiasing.hpp"
-#include "common/film.hpp"
+#include "common/image/film.hpp"
 #include "common/rng.hpp"
 #include "tests/support/chapter_binary.hpp"
 

@@ -16,7 +16,7 @@
 #include <string>
 
 #include "chapters/03_area_lights/direct_light.hpp"
-#include "common/film.hpp"
+#include "common/image/film.hpp"
 #include "common/scene/loader.hpp"
 #include "tests/support/chapter_binary.hpp"
 

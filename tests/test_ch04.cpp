@@ -19,7 +19,7 @@
 #include <vector>
 
 #include "chapters/04_glossy/glossy.hpp"
-#include "common/film.hpp"
+#include "common/image/film.hpp"
 #include "common/scene/loader.hpp"
 #include "tests/support/chapter_binary.hpp"
 

@@ -16,7 +16,7 @@
 
 #include "chapters/02_antialiasing/antialiasing.hpp"
 #include "chapters/06_motion_blur/shutter.hpp"
-#include "common/film.hpp"
+#include "common/image/film.hpp"
 #include "common/scene/loader.hpp"
 #include "tests/support/chapter_binary.hpp"
 

@@ -17,7 +17,7 @@
 #include <vector>
 
 #include "chapters/07_mis/mis_direct.hpp"
-#include "common/film.hpp"
+#include "common/image/film.hpp"
 #include "common/rng.hpp"
 #include "common/scene/loader.hpp"
 #include "tests/support/chapter_binary.hpp"

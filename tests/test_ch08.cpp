@@ -11,8 +11,8 @@
 #include <string>
 
 #include "chapters/08_path_tracing/path_tracing.hpp"
-#include "common/film.hpp"
-#include "common/image_io.hpp"
+#include "common/image/film.hpp"
+#include "common/image/image_io.hpp"
 #include "common/scene/loader.hpp"
 #include "tests/support/chapter_binary.hpp"
 

@@ -13,8 +13,8 @@
 
 #include "chapters/08_path_tracing/path_tracing.hpp"
 #include "chapters/09_next_event/next_event.hpp"
-#include "common/film.hpp"
-#include "common/lights.hpp"
+#include "common/image/film.hpp"
+#include "common/lights/lights.hpp"
 #include "common/scene/loader.hpp"
 #include "tests/support/chapter_binary.hpp"
 

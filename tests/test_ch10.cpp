@@ -14,8 +14,8 @@
 #include <vector>
 
 #include "chapters/10_path_mis/path_mis.hpp"
-#include "common/film.hpp"
-#include "common/image_io.hpp"
+#include "common/image/film.hpp"
+#include "common/image/image_io.hpp"
 #include "common/rng.hpp"
 #include "common/scene/loader.hpp"
 #include "tests/support/chapter_binary.hpp"

@@ -19,9 +19,9 @@
 
 #include "chapters/11_russian_roulette/efficiency_roulette.hpp"
 #include "chapters/11_russian_roulette/path_rr.hpp"
-#include "common/roulette.hpp"
-#include "common/film.hpp"
-#include "common/image_io.hpp"
+#include "common/image/film.hpp"
+#include "common/image/image_io.hpp"
+#include "common/roulette/roulette.hpp"
 #include "common/scene/loader.hpp"
 #include "tests/support/chapter_binary.hpp"
 

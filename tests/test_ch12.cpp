@@ -18,8 +18,8 @@
 
 #include "chapters/12_light_tracing/light_tracing.hpp"
 #include "chapters/12_light_tracing/patch_flux.hpp"
-#include "common/film.hpp"
-#include "common/image_io.hpp"
+#include "common/image/film.hpp"
+#include "common/image/image_io.hpp"
 #include "common/rng.hpp"
 #include "common/scene/loader.hpp"
 #include "tests/support/batches.hpp"

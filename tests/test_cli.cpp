@@ -1,4 +1,4 @@
-// Tests of common/cli: the shared render options, their errors (exit 2 with a message), and the
+// Tests of common/run/cli: the shared render options, their errors (exit 2 with a message), and the
 // output checks that must reject a run before anything is rendered.
 #include <catch2/catch.hpp>
 #include <sys/wait.h>
@@ -8,9 +8,9 @@
 #include <filesystem>
 #include <fstream>
 
-#include "common/cli.hpp"
-#include "common/image_io.hpp"
-#include "common/output.hpp"
+#include "common/image/image_io.hpp"
+#include "common/run/cli.hpp"
+#include "common/run/output.hpp"
 
 namespace {
 

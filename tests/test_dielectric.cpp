@@ -1,4 +1,4 @@
-// The smooth dielectric (common/bsdf.hpp) as the path tracer uses it. Its sampling by
+// The smooth dielectric (common/bsdf/bsdf.hpp) as the path tracer uses it. Its sampling by
 // chi-square (tests/support/chi2.hpp): the reflect/refract choice with probabilities F and 1 - F
 // (F = 1 beyond the critical angle), and glass under a diffuse coat, whose diffuse directions must
 // follow pdf_sa while the delta choices keep their share. Energy: the weights average to exactly 1
@@ -13,7 +13,7 @@
 #include <string>
 
 #include "chapters/10_path_mis/path_mis.hpp"
-#include "common/fresnel.hpp"
+#include "common/bsdf/fresnel.hpp"
 #include "common/rng.hpp"
 #include "common/sampler.hpp"
 #include "common/scene/loader.hpp"

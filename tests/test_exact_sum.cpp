@@ -1,4 +1,4 @@
-// Tests of common/exact_sum: sums that float or double arithmetic gets wrong and an exact
+// Tests of common/image/exact_sum: sums that float or double arithmetic gets wrong and an exact
 // accumulator gets right by construction (cancellation across 60 orders of magnitude, a tie and a
 // sticky bit 87 binary places below it, 2^16 and 2^17 additions of the largest contributions a
 // word can take), the same bits from any order and from two threads, and the canonical form.
@@ -13,7 +13,7 @@
 #include <thread>
 #include <vector>
 
-#include "common/exact_sum.hpp"
+#include "common/image/exact_sum.hpp"
 
 namespace {
 

@@ -24,8 +24,8 @@
 #include <thread>
 #include <vector>
 
-#include "common/image_io.hpp"
-#include "common/render.hpp"
+#include "common/image/image_io.hpp"
+#include "common/run/render.hpp"
 #include "tests/support/chapter_binary.hpp"
 
 namespace fs = std::filesystem;

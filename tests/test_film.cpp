@@ -1,4 +1,4 @@
-// Tests of common/film: Welford against closed forms and a two-pass reference
+// Tests of common/image/film: Welford against closed forms and a two-pass reference
 // (docs/analytic-oracles.md § D.11), merging, double accumulation without drift, non-finite counting
 // and deterministic splats.
 #include <catch2/catch.hpp>
@@ -7,7 +7,7 @@
 #include <thread>
 #include <vector>
 
-#include "common/film.hpp"
+#include "common/image/film.hpp"
 #include "common/rng.hpp"
 
 namespace {

@@ -7,9 +7,9 @@
 #include <filesystem>
 #include <fstream>
 
-#include "common/image.hpp"
-#include "common/image_io.hpp"
-#include "common/metrics.hpp"
+#include "common/image/image.hpp"
+#include "common/image/image_io.hpp"
+#include "common/image/metrics.hpp"
 #include "common/rng.hpp"
 
 #pragma GCC diagnostic push

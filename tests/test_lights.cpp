@@ -1,4 +1,4 @@
-// Light sampling (common/lights.hpp) against closed forms: irradiance E(x) = mean of L cos / pdf_sa
+// Light sampling (common/lights/lights.hpp) against closed forms: irradiance E(x) = mean of L cos / pdf_sa
 // without occlusion, by z-tests with the estimator's own standard error (docs/analytic-oracles.md § A.1-A.3),
 // in both sampling modes; the cone estimator's variance (A.2); selection by power and uniform (pmfs
 // that sum to 1, counts that follow them); pdf_sa of MIS equal to the sampler's for every light kind
@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "common/lights.hpp"
+#include "common/lights/lights.hpp"
 #include "common/rng.hpp"
 #include "common/sampling.hpp"
 #include "common/scene/loader.hpp"

@@ -5,7 +5,7 @@
 #include <limits>
 #include <vector>
 
-#include "common/mis.hpp"
+#include "common/mis/mis.hpp"
 #include "common/rng.hpp"
 
 using namespace ris;

@@ -1,6 +1,6 @@
 // A moving camera in every chapter that renders with a camera. The camera sample (lens point,
 // shutter time, the camera placed where it is at that time) is one function,
-// common/camera_sample.hpp, so every chapter that simulates the shutter must blur a panning
+// common/camera/camera_sample.hpp, so every chapter that simulates the shutter must blur a panning
 // camera the same way, and every chapter that leaves the shutter out must say so and render
 // shutter time 0.
 //
@@ -31,7 +31,7 @@
 #include <string>
 #include <vector>
 
-#include "common/image_io.hpp"
+#include "common/image/image_io.hpp"
 #include "tests/support/chapter_binary.hpp"
 
 namespace fs = std::filesystem;

@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "common/image_io.hpp"
+#include "common/image/image_io.hpp"
 #include "tests/support/chapter_binary.hpp"
 
 namespace fs = std::filesystem;

@@ -3,7 +3,7 @@
 // (docs/analytic-oracles.md § A.0, A.2, A.3); and common/camera puts a world point on the pixel
 // where POV-Ray draws it. Test scenes are written into the test output directory and include
 // ris.inc from the repository with +L<repo>/scenes.
-#include "common/camera.hpp"
+#include "common/camera/camera.hpp"
 #include "tests/support/povray.hpp"
 
 #include <catch2/catch.hpp>

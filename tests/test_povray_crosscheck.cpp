@@ -32,9 +32,9 @@
 #include <string>
 
 #include "chapters/03_area_lights/direct_light.hpp"
-#include "common/film.hpp"
-#include "common/lights.hpp"
-#include "common/render.hpp"
+#include "common/image/film.hpp"
+#include "common/lights/lights.hpp"
+#include "common/run/render.hpp"
 #include "common/scene/loader.hpp"
 #include "common/world.hpp"
 #include "tests/support/chapter_binary.hpp"

@@ -1,4 +1,4 @@
-// Tests of common/render: a synthetic render of an analytic integrand per pixel (bit-identical for
+// Tests of common/run/render: a synthetic render of an analytic integrand per pixel (bit-identical for
 // any thread count, tile order and tile size; its mean within a z-test of the closed form), the time
 // budget, SIGINT, exceptions, and no allocation per sample.
 #include <catch2/catch.hpp>
@@ -18,11 +18,11 @@
 #include <set>
 #include <thread>
 
-#include "common/image_io.hpp"
-#include "common/json.hpp"
-#include "common/output.hpp"
-#include "common/render.hpp"
-#include "common/stats.hpp"
+#include "common/image/image_io.hpp"
+#include "common/run/json.hpp"
+#include "common/run/output.hpp"
+#include "common/run/render.hpp"
+#include "common/run/stats.hpp"
 
 // Counts every allocation of the test program (for "nothing allocates per sample"). The replaced
 // operator new uses malloc, so the replaced delete frees with free (GCC cannot see they match).

@@ -13,10 +13,10 @@
 #include <sstream>
 #include <string>
 
-#include "common/film.hpp"
+#include "common/image/film.hpp"
+#include "common/image/metrics.hpp"
 #include "common/math.hpp"
-#include "common/metrics.hpp"
-#include "common/render.hpp"
+#include "common/run/render.hpp"
 
 namespace fs = std::filesystem;
 

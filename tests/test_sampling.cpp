@@ -1,4 +1,4 @@
-// Tests for common/sampling and common/discrete_distribution: every warp passes a chi-square
+// Tests for common/sampling and common/lights/discrete_distribution: every warp passes a chi-square
 // goodness-of-fit test (docs/analytic-oracles.md § B), round-trips through its inverse and has a
 // pdf that integrates to 1; the hard cases of D.6 (grazing u) and D.8 (Phong n up to 1e6, tiny
 // cones).
@@ -7,7 +7,7 @@
 #include <cmath>
 #include <vector>
 
-#include "common/discrete_distribution.hpp"
+#include "common/lights/discrete_distribution.hpp"
 #include "common/rng.hpp"
 #include "common/sampling.hpp"
 #include "tests/support/chi2.hpp"

@@ -170,9 +170,9 @@ TEST_CASE("the deck checker finds missing figures and stale source paths", "[uni
       "![bg right](../out/report/ch00_monte_carlo/error_vs_samples.png)\n"
       "![x](https://example.com/a.png)\n"
       "---\nbackgroundImage: url('figures/missing_background.png')\n"
-      "The warp is in `common/no_such_file.hpp`, the camera in common/camera.cpp.\n"
-      "`generate_ray`, `Film::no_such_member` in `common/camera.hpp`, `common/film.hpp`.\n"
-      "```\n`no_such_code` in `common/camera.hpp`\n```\n";
+      "The warp is in `common/no_such_file.hpp`, the camera in common/camera/camera.cpp.\n"
+      "`generate_ray`, `Film::no_such_member` in `common/camera/camera.hpp`, `common/image/film.hpp`.\n"
+      "```\n`no_such_code` in `common/camera/camera.hpp`\n```\n";
   const auto problems = deck_problems(root, deck, broken);
   INFO(joined(problems));
   REQUIRE(problems.size() == 6);
@@ -183,10 +183,10 @@ TEST_CASE("the deck checker finds missing figures and stale source paths", "[uni
   CHECK(problems[3].find("missing_background.png does not exist") != std::string::npos);
   CHECK(problems[4] == "source path common/no_such_file.hpp does not exist");
   CHECK(problems[5] ==
-        "`Film::no_such_member`: no_such_member is not in common/camera.hpp, common/film.hpp");
+        "`Film::no_such_member`: no_such_member is not in common/camera/camera.hpp, common/image/film.hpp");
   // The same text with existing targets is clean; a title after the path is not part of it.
   const std::string good =
-      "![w:300](figures/ch01_cornell_area_64spp.png \"64 spp\")\ncommon/camera.cpp, tests/.\n"
+      "![w:300](figures/ch01_cornell_area_64spp.png \"64 spp\")\ncommon/camera/camera.cpp, tests/.\n"
       "`Sampler::get_2d(SampleUse::Lens)` in `common/sampler.hpp`; `--spp` and `scenes/cornell_box.pov`.\n";
   CHECK(deck_problems(root, deck, good).empty());
 }

@@ -6,8 +6,8 @@
 #include <cmath>
 #include <string>
 
+#include "common/lights/spherical_rectangle.hpp"
 #include "common/rng.hpp"
-#include "common/spherical_rectangle.hpp"
 #include "tests/support/chi2.hpp"
 
 using namespace ris;

@@ -11,7 +11,7 @@
 #include <fstream>
 #include <string>
 
-#include "common/image_io.hpp"
+#include "common/image/image_io.hpp"
 #include "tests/support/chapter_binary.hpp"
 
 namespace fs = std::filesystem;

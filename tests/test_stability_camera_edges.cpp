@@ -16,7 +16,7 @@
 #include <string>
 #include <vector>
 
-#include "common/camera.hpp"
+#include "common/camera/camera.hpp"
 #include "common/rng.hpp"
 #include "common/scene/loader.hpp"
 #include "common/world.hpp"

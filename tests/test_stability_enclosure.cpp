@@ -89,7 +89,7 @@ TEST_CASE("the furnace at unit size and scaled by 1e-5 keeps Le over 1 minus r w
 // 2.084, while ch08 (BSDF sampling only) was exact. Shadow rays toward a sampled light point moved
 // only their origin: the light point's own rounding (ulp(3e4) = 0.002) exceeds kShadowEpsilon times
 // the distance (2e-4), so the ray hit the light's surface just before its end. Now both ends move
-// off their surfaces (shadow_ray in common/lights.hpp; ch12's emitter-to-lens ray likewise).
+// off their surfaces (shadow_ray in common/lights/lights.hpp; ch12's emitter-to-lens ray likewise).
 TEST_CASE("the furnace scaled by 1e-5 and moved 0.3 or moved 3e4 keeps Le over 1 minus r within 2 percent",
           "[stability]") {
   check_furnaces({{"tiny_off", 1e-5, 0.3}, {"far", 1, 3e4}});

@@ -14,7 +14,7 @@
 #include <vector>
 
 #include "chapters/10_path_mis/path_mis.hpp"
-#include "common/film.hpp"
+#include "common/image/film.hpp"
 #include "common/scene/loader.hpp"
 
 namespace {

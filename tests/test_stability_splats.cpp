@@ -1,4 +1,4 @@
-// Hard cases of the light tracer's film (common/film.hpp, exact_sum.hpp): splats from 1e-30 to
+// Hard cases of the light tracer's film (common/image/film.hpp, exact_sum.hpp): splats from 1e-30 to
 // 1e30 sum to what an independent extended-precision sum of the sorted values gives, in any thread
 // order; a cancellation of 1e30 against itself keeps the 1e-30s under it; and ch12's image of an
 // enclosure whose emission is scaled by 2^24 is its image at unit emission times 2^24, bit for bit
@@ -14,7 +14,7 @@
 #include <vector>
 
 #include "chapters/12_light_tracing/light_tracing.hpp"
-#include "common/film.hpp"
+#include "common/image/film.hpp"
 #include "common/scene/loader.hpp"
 
 namespace {

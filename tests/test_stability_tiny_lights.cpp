@@ -20,7 +20,7 @@
 #include <fstream>
 #include <string>
 
-#include "common/image_io.hpp"
+#include "common/image/image_io.hpp"
 #include "common/math.hpp"
 #include "tests/support/chapter_binary.hpp"
 

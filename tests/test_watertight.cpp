@@ -4,7 +4,7 @@
 // rounding, is run on the same rays as a control and its leaks are reported.
 #include <catch2/catch.hpp>
 
-#include "common/bvh.hpp"
+#include "common/bvh/bvh.hpp"
 #include "common/rng.hpp"
 
 #include <vector>

@@ -8,7 +8,7 @@ against it (--ref: stats "error" and "convergence") has, averaged over pixels an
 for A and R independent: the reference's variance inflates every error measured against it, most
 for the best images. Every render's stats carry its own noise, "noise_rmse": the square root of the
 mean over pixels and channels of the per-pixel variance of the mean, s^2 / n, from the film's
-Welford statistics (common/film.hpp). For a reference it estimates sqrt(Var[R]), and
+Welford statistics (common/image/film.hpp). For a reference it estimates sqrt(Var[R]), and
 
     RMSE_true(A) ~ sqrt(RMSE_measured^2 - noise_rmse(R)^2)        (corrected_rmse)
 

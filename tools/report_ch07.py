@@ -11,7 +11,7 @@ its images, tables and a CSV written beside them (out/report/ch07_mis/experiment
      per-pixel standard deviation over the average distance to the light, binned, plotted;
   3. the heuristics side by side on both scenes at equal samples.
 Errors are over the pixel means of the CSVs (channel averages): MSE = mean (m - r)^2, relMSE = mean
-(m - r)^2 / (r^2 + 0.01) (common/metrics.hpp's epsilon); the reference's own MSE is the mean of its
+(m - r)^2 / (r^2 + 0.01) (common/image/metrics.hpp's epsilon); the reference's own MSE is the mean of its
 std_error^2, its relMSE the same over r^2 + 0.01. An error whose reference error is more than a
 quarter of it (in RMSE) is flagged.
 """
@@ -32,7 +32,7 @@ TECHNIQUE_NAMES = {"light": "light (2)", "bsdf": "BSDF (2)", "balance": "MIS bal
 # Veach's plates: the light over each strip of x (the lights at x = -3.75, -1.25, 1.25, 3.75).
 STRIP_EDGES = (-2.5, 0.0, 2.5)
 STRIP_NAMES = ["light 1 (r 0.033)", "light 2 (r 0.1)", "light 3 (r 0.3)", "light 4 (r 0.9)"]
-REL_MSE_EPSILON = 1e-2  # common/metrics.hpp kRelMseEpsilon
+REL_MSE_EPSILON = 1e-2  # common/image/metrics.hpp kRelMseEpsilon
 FLAG_RATIO = 0.25       # an error is flagged where the reference's own RMSE exceeds this share of it
 
 

@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "chapters/00_monte_carlo/runner.hpp"
-#include "common/cli.hpp"
+#include "common/run/cli.hpp"
 
 using namespace ris;
 using namespace ris::ch00;

@@ -4,9 +4,9 @@
 #include <string>
 
 #include "chapters/01_ray_casting/ray_casting.hpp"
-#include "common/chapter_run.hpp"
-#include "common/cli.hpp"
-#include "common/output.hpp"
+#include "common/run/chapter_run.hpp"
+#include "common/run/cli.hpp"
+#include "common/run/output.hpp"
 
 int main(int argc, char** argv) {
   const std::string program = "ch01_ray_casting";

@@ -13,17 +13,17 @@
 // Simulated here: nothing of the sampled effects. The camera is the pinhole (or orthographic)
 // camera at shutter time 0: no lens sample even when the scene has an aperture (depth of field is
 // chapter 05) and no time sample even when something moves (motion blur is chapter 06); the
-// program says so in a warning (common/camera_sample.hpp, which draws neither sample here).
+// program says so in a warning (common/camera/camera_sample.hpp, which draws neither sample here).
 #pragma once
 
 #include <optional>
 #include <string_view>
 
-#include "common/camera.hpp"
-#include "common/camera_sample.hpp"
-#include "common/render.hpp"
+#include "common/camera/camera.hpp"
+#include "common/camera/camera_sample.hpp"
+#include "common/lights/surface_radiance.hpp"
+#include "common/run/render.hpp"
 #include "common/sampler.hpp"
-#include "common/surface_radiance.hpp"
 #include "common/world.hpp"
 
 namespace ris::ch01 {
@@ -54,7 +54,7 @@ inline Vec2 pixel_position(int px, int py, PixelSampling mode, Sampler& sampler)
 }
 
 // The camera ray through continuous film position film_pos of a width x height image, as POV-Ray
-// builds it (docs/povray-semantics.md § 5; common/camera.hpp): the film point is
+// builds it (docs/povray-semantics.md § 5; common/camera/camera.hpp): the film point is
 //     F = (u/W - 1/2) R + (1/2 - v/H) U      (u right, v down, row 0 at the top)
 // A pinhole ray leaves `location` in direction D + F; an orthographic ray leaves location + F in
 // direction D. The direction is returned normalised, so hit.t is the distance along the ray.
@@ -105,7 +105,7 @@ inline Rgb shade(const SurfaceHit& h, const Ray& ray, Aov aov) {
   return eye_light(h, ray.dir);
 }
 
-// One pixel sample: the camera ray, its closest hit, the AOV (the render loop of common/render.hpp
+// One pixel sample: the camera ray, its closest hit, the AOV (the render loop of common/run/render.hpp
 // calls it for every pixel sample; the film averages the samples: the box filter).
 struct RayCaster {
   const World& world;

@@ -13,7 +13,7 @@
 //    crossed by an edge, where only the strata the edge passes through contribute variance (about
 //    sqrt(N) of the N), the RMSE falls as N^-3/4 (Mitchell 1996, "Consequences of stratified
 //    sampling in graphics"; Owen 1997 for scrambled nets). tests/test_ch02.cpp measures the slopes.
-// 2. Which W (common/filter.hpp): box, tent (radius 1 pixel) or a truncated Gaussian (sigma 1/2,
+// 2. Which W (common/image/filter.hpp): box, tent (radius 1 pixel) or a truncated Gaussian (sigma 1/2,
 //    radius 3 sigma). Wider filters blur slightly but suppress the aliasing of the box. They are
 //    applied by filter importance sampling (Ernst et al. 2006): the film position is
 //        x = c_j + d,  d ~ W,   and the estimate  W(d) L(x) / pdf_area(d) = L(x),
@@ -31,12 +31,12 @@
 
 #include <cmath>
 
-#include "common/camera.hpp"
-#include "common/camera_sample.hpp"
-#include "common/filter.hpp"
-#include "common/render.hpp"
+#include "common/camera/camera.hpp"
+#include "common/camera/camera_sample.hpp"
+#include "common/image/filter.hpp"
+#include "common/lights/surface_radiance.hpp"
+#include "common/run/render.hpp"
 #include "common/sampler.hpp"
-#include "common/surface_radiance.hpp"
 #include "common/world.hpp"
 
 namespace ris::ch02 {
@@ -49,7 +49,7 @@ inline Vec2 film_position(int px, int py, FilterKind filter, Sampler& sampler) {
 
 // One pixel sample of the pixel integral: L at an FIS film position. `radiance` is any function
 // of the film position (Vec2, ThreadContext&) -> Rgb: the scene below, or a 2D integrand in tests.
-// The render loop (common/render.hpp) averages these samples per pixel: the estimate of I_j.
+// The render loop (common/run/render.hpp) averages these samples per pixel: the estimate of I_j.
 template <typename Radiance>
 struct PixelIntegral {
   Radiance radiance;

@@ -7,7 +7,7 @@
 //     theta_x| dwi,
 // where y(wi) is the emitter point seen from x along wi (or nothing when something is in between:
 // the shadow). Estimated with N light samples (--light-samples N), each chosen by the Lights module
-// (common/lights.hpp):
+// (common/lights/lights.hpp):
 //     L ~ Le(x, wo) + 1/N sum_k  f(wo, wi_k) L_k |cos theta_k| V(x, y_k) / pdf_sa(wi_k),
 // where pdf_sa is the solid-angle density of the whole choice: a light picked by power or uniformly
 // (pmf, --light-selection), then a point on it
@@ -34,14 +34,14 @@
 
 #include <cstdint>
 
-#include "common/bsdf.hpp"
-#include "common/camera_sample.hpp"
-#include "common/filter.hpp"
-#include "common/lights.hpp"
-#include "common/render.hpp"
+#include "common/bsdf/bsdf.hpp"
+#include "common/camera/camera_sample.hpp"
+#include "common/image/filter.hpp"
+#include "common/lights/lights.hpp"
+#include "common/lights/surface_radiance.hpp"
+#include "common/run/render.hpp"
 #include "common/sampler.hpp"
 #include "common/shapes/hit.hpp"
-#include "common/surface_radiance.hpp"
 #include "common/world.hpp"
 
 namespace ris::ch03 {
@@ -78,7 +78,7 @@ inline Rgb direct_light(const World& world, const Lights& lights, const SurfaceH
 }
 
 // One pixel sample: a camera ray through a film position drawn from the pixel filter (box unless
-// told; filter importance sampling, common/filter.hpp), its first hit, emission seen directly plus
+// told; filter importance sampling, common/image/filter.hpp), its first hit, emission seen directly plus
 // direct light.
 struct DirectLighting {
   const World& world;

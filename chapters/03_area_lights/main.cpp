@@ -4,10 +4,10 @@
 #include <string>
 
 #include "chapters/03_area_lights/direct_light.hpp"
-#include "common/chapter_run.hpp"
-#include "common/cli.hpp"
-#include "common/lights.hpp"
-#include "common/output.hpp"
+#include "common/lights/lights.hpp"
+#include "common/run/chapter_run.hpp"
+#include "common/run/cli.hpp"
+#include "common/run/output.hpp"
 
 int main(int argc, char** argv) {
   const std::string program = "ch03_area_lights";

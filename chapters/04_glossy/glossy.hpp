@@ -46,13 +46,13 @@
 #include <optional>
 #include <string>
 
-#include "common/bsdf.hpp"
-#include "common/camera_sample.hpp"
-#include "common/filter.hpp"
-#include "common/render.hpp"
+#include "common/bsdf/bsdf.hpp"
+#include "common/camera/camera_sample.hpp"
+#include "common/image/filter.hpp"
+#include "common/lights/surface_radiance.hpp"
+#include "common/run/render.hpp"
 #include "common/sampler.hpp"
 #include "common/sampling.hpp"
-#include "common/surface_radiance.hpp"
 #include "common/world.hpp"
 
 namespace ris::ch04 {
@@ -71,7 +71,7 @@ inline constexpr int kMaxMirrorBounces = 8;
 
 // The material split into the lobes sampled by the chosen strategy (Lambert and Phong) and the
 // delta lobes the camera path follows (mirror, glass): smooth_lobes and delta_lobes
-// (common/bsdf.hpp); the two parts add up to the whole.
+// (common/bsdf/bsdf.hpp); the two parts add up to the whole.
 
 struct DirectionSample {
   Vec3 wi{0.0f};

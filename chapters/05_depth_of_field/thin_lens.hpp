@@ -27,12 +27,12 @@
 
 #include <cmath>
 
-#include "common/camera.hpp"
-#include "common/camera_sample.hpp"
-#include "common/filter.hpp"
-#include "common/render.hpp"
+#include "common/camera/camera.hpp"
+#include "common/camera/camera_sample.hpp"
+#include "common/image/filter.hpp"
+#include "common/lights/surface_radiance.hpp"
+#include "common/run/render.hpp"
 #include "common/sampler.hpp"
-#include "common/surface_radiance.hpp"
 #include "common/world.hpp"
 
 namespace ris::ch05 {

@@ -8,7 +8,7 @@
 // gets a time t uniform over the shutter from the sampler's Time dimension; the camera is evaluated
 // at t (a moving camera), the ray carries t and World intersects every moving shape where it is at
 // t. Every other chapter that simulates the shutter draws the same sample through the camera
-// sample of common/camera_sample.hpp (CameraRays), so chapters 03 on blur a moving camera and moving
+// sample of common/camera/camera_sample.hpp (CameraRays), so chapters 03 on blur a moving camera and moving
 // shapes as this one does (tests/test_moving_camera.cpp).
 //
 // What it does to the image (docs/analytic-oracles.md § A.8): an emitter of width w sliding
@@ -26,12 +26,12 @@
 
 #include <cmath>
 
-#include "common/camera_sample.hpp"
-#include "common/filter.hpp"
-#include "common/render.hpp"
+#include "common/camera/camera_sample.hpp"
+#include "common/image/filter.hpp"
+#include "common/lights/surface_radiance.hpp"
+#include "common/run/render.hpp"
 #include "common/sampler.hpp"
 #include "common/scene/scene.hpp"
-#include "common/surface_radiance.hpp"
 #include "common/world.hpp"
 
 namespace ris::ch06 {

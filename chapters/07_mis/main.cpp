@@ -8,13 +8,13 @@
 
 #include "chapters/07_mis/mis_direct.hpp"
 #include "chapters/07_mis/stderr_csv.hpp"
-#include "common/chapter_run.hpp"
-#include "common/cli.hpp"
-#include "common/film.hpp"
-#include "common/image_io.hpp"
-#include "common/lights.hpp"
-#include "common/output.hpp"
-#include "common/render.hpp"
+#include "common/image/film.hpp"
+#include "common/image/image_io.hpp"
+#include "common/lights/lights.hpp"
+#include "common/run/chapter_run.hpp"
+#include "common/run/cli.hpp"
+#include "common/run/output.hpp"
+#include "common/run/render.hpp"
 
 int main(int argc, char** argv) {
   const std::string program = "ch07_mis";

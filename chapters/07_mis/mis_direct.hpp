@@ -18,7 +18,7 @@
 //     F = sum_{k<n_L} w_L(wi_k) f Le V |cos| / (n_L p_L(wi_k))
 //       + sum_{j<n_B} w_B(wi_j) f Le |cos| / (n_B p_B(wi_j)),
 // unbiased when w_L + w_B = 1 wherever f Le != 0 and w_t = 0 where p_t = 0 (Veach 1997, 9.2.1).
-// The weights come from common/mis.hpp on q_t = n_t p_t(wi) (slide 5, balance; slide 6, power,
+// The weights come from common/mis/mis.hpp on q_t = n_t p_t(wi) (slide 5, balance; slide 6, power,
 // cutoff, maximum), computed on ratios so that a pdf of 0 or 1e30 gives a finite weight.
 // The one-sample model (Veach 1997, 9.2.4) picks the light technique with probability
 // c_L = n_L / (n_L + n_B), else the BSDF, and weights on q_t = c_t p_t:  F = w_t f Le |cos| / (c_t
@@ -39,15 +39,15 @@
 #include <optional>
 #include <string>
 
-#include "common/bsdf.hpp"
-#include "common/camera_sample.hpp"
-#include "common/filter.hpp"
-#include "common/lights.hpp"
-#include "common/mis.hpp"
-#include "common/render.hpp"
+#include "common/bsdf/bsdf.hpp"
+#include "common/camera/camera_sample.hpp"
+#include "common/image/filter.hpp"
+#include "common/lights/lights.hpp"
+#include "common/lights/surface_radiance.hpp"
+#include "common/mis/mis.hpp"
+#include "common/run/render.hpp"
 #include "common/sampler.hpp"
 #include "common/shapes/hit.hpp"
-#include "common/surface_radiance.hpp"
 #include "common/world.hpp"
 
 namespace ris::ch07 {
@@ -88,7 +88,7 @@ struct MisOptions {
 inline constexpr int kMaxDeltaBounces = 8;
 
 // The material split into what direct-light sampling estimates (Lambert and Phong) and the delta
-// lobes that the camera path follows (mirror, glass): smooth_lobes and delta_lobes (common/bsdf.hpp).
+// lobes that the camera path follows (mirror, glass): smooth_lobes and delta_lobes (common/bsdf/bsdf.hpp).
 
 // The weight of a sample of technique `self` with per-steradian pdf pdf_self, when the other
 // technique would have produced the same direction with pdf pdf_other. n_self and n_other are the

@@ -16,9 +16,9 @@
 #include <sstream>
 #include <string>
 
-#include "common/camera.hpp"
-#include "common/film.hpp"
-#include "common/lights.hpp"
+#include "common/camera/camera.hpp"
+#include "common/image/film.hpp"
+#include "common/lights/lights.hpp"
 #include "common/world.hpp"
 
 namespace ris::ch07 {

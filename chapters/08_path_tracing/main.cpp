@@ -10,13 +10,13 @@
 #include <vector>
 
 #include "chapters/08_path_tracing/path_tracing.hpp"
-#include "common/chapter_run.hpp"
-#include "common/cli.hpp"
-#include "common/film.hpp"
-#include "common/image_io.hpp"
-#include "common/lights.hpp"
-#include "common/output.hpp"
-#include "common/render.hpp"
+#include "common/image/film.hpp"
+#include "common/image/image_io.hpp"
+#include "common/lights/lights.hpp"
+#include "common/run/chapter_run.hpp"
+#include "common/run/cli.hpp"
+#include "common/run/output.hpp"
+#include "common/run/render.hpp"
 
 namespace {
 

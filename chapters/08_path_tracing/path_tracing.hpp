@@ -29,13 +29,13 @@
 // image of each Neumann term is the mean of the same samples: the terms add up to the full image.
 #pragma once
 
-#include "common/bsdf.hpp"
-#include "common/camera_sample.hpp"
-#include "common/filter.hpp"
-#include "common/render.hpp"
+#include "common/bsdf/bsdf.hpp"
+#include "common/camera/camera_sample.hpp"
+#include "common/image/filter.hpp"
+#include "common/lights/surface_radiance.hpp"
+#include "common/run/render.hpp"
 #include "common/sampler.hpp"
 #include "common/shapes/hit.hpp"
-#include "common/surface_radiance.hpp"
 #include "common/world.hpp"
 
 namespace ris::ch08 {
@@ -48,7 +48,7 @@ struct PathTracer {
   int max_depth = kDefaultMaxDepth;  // K: at most K scattering events
 
   // One pixel sample: the camera ray through a film position drawn from the box filter (filter
-  // importance sampling, common/filter.hpp), then the walk. terms (or null): max_depth + 1
+  // importance sampling, common/image/filter.hpp), then the walk. terms (or null): max_depth + 1
   // accumulators, terms[j] += the estimate of T^j Le; the return value is their sum.
   Rgb sample(int px, int py, ThreadContext& ctx, Rgb* terms) const {
     const Vec2 film_pos =

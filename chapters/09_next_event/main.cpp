@@ -5,10 +5,10 @@
 #include <string>
 
 #include "chapters/09_next_event/next_event.hpp"
-#include "common/chapter_run.hpp"
-#include "common/cli.hpp"
-#include "common/lights.hpp"
-#include "common/output.hpp"
+#include "common/lights/lights.hpp"
+#include "common/run/chapter_run.hpp"
+#include "common/run/cli.hpp"
+#include "common/run/output.hpp"
 
 int main(int argc, char** argv) {
   const std::string program = "ch09_next_event";

@@ -31,15 +31,15 @@
 // § A.5).
 #pragma once
 
-#include "common/bsdf.hpp"
-#include "common/camera_sample.hpp"
-#include "common/filter.hpp"
-#include "common/lights.hpp"
-#include "common/render.hpp"
+#include "common/bsdf/bsdf.hpp"
+#include "common/camera/camera_sample.hpp"
+#include "common/image/filter.hpp"
+#include "common/lights/lights.hpp"
+#include "common/lights/surface_radiance.hpp"
+#include "common/run/render.hpp"
 #include "common/sampler.hpp"
 #include "common/shapes/hit.hpp"
 #include "common/shapes/offset.hpp"
-#include "common/surface_radiance.hpp"
 #include "common/world.hpp"
 
 namespace ris::ch09 {
@@ -75,7 +75,7 @@ struct NextEventTracer {
   int max_depth = kDefaultMaxDepth;  // K: at most K scattering events
 
   // One pixel sample: the camera ray through a film position drawn from the box filter (filter
-  // importance sampling, common/filter.hpp), a lens point only with an aperture, a time only when
+  // importance sampling, common/image/filter.hpp), a lens point only with an aperture, a time only when
   // something moves (DESIGN.md promise 3).
   Rgb operator()(int px, int py, ThreadContext& ctx) const {
     Sampler& s = ctx.sampler;

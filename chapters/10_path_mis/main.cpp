@@ -5,11 +5,11 @@
 #include <string>
 
 #include "chapters/10_path_mis/path_mis.hpp"
-#include "common/chapter_run.hpp"
-#include "common/cli.hpp"
-#include "common/lights.hpp"
-#include "common/mis.hpp"
-#include "common/output.hpp"
+#include "common/lights/lights.hpp"
+#include "common/mis/mis.hpp"
+#include "common/run/chapter_run.hpp"
+#include "common/run/cli.hpp"
+#include "common/run/output.hpp"
 
 int main(int argc, char** argv) {
   const std::string program = "ch10_path_mis";

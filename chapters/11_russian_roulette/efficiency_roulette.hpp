@@ -22,7 +22,7 @@
 // product V C by C dVar + V dCost; setting its derivative in q to zero,
 //     -C beta^2 s / q^2 + V c = 0   =>   q* = beta sqrt(s C / (c V)) = beta / delta,
 //     delta = sqrt( (V / C) (c / s) ),
-// clamped to [kMinSurvival, 1] (common/roulette.hpp). The continuation is worth keeping when its
+// clamped to [kMinSurvival, 1] (common/roulette/roulette.hpp). The continuation is worth keeping when its
 // second moment per ray (s / c) is large against the pixel's variance per ray (V / C): a noisy
 // pixel can afford to kill more, a smooth one cannot.
 //

@@ -1,6 +1,6 @@
 // ch11_russian_roulette: the NEE + MIS path tracer whose paths end by a fixed depth or by Russian
 // roulette (constant, albedo, throughput, efficiency-optimised). The idea is in
-// common/roulette.hpp, efficiency_roulette.hpp and path_rr.hpp; README.md says what to look at.
+// common/roulette/roulette.hpp, efficiency_roulette.hpp and path_rr.hpp; README.md says what to look at.
 #include <algorithm>
 #include <functional>
 #include <string>
@@ -8,14 +8,14 @@
 
 #include "chapters/11_russian_roulette/efficiency_roulette.hpp"
 #include "chapters/11_russian_roulette/path_rr.hpp"
-#include "common/roulette.hpp"
-#include "common/chapter_run.hpp"
-#include "common/cli.hpp"
-#include "common/film.hpp"
-#include "common/image_io.hpp"
-#include "common/mis.hpp"
-#include "common/output.hpp"
-#include "common/render.hpp"
+#include "common/image/film.hpp"
+#include "common/image/image_io.hpp"
+#include "common/mis/mis.hpp"
+#include "common/roulette/roulette.hpp"
+#include "common/run/chapter_run.hpp"
+#include "common/run/cli.hpp"
+#include "common/run/output.hpp"
+#include "common/run/render.hpp"
 
 int main(int argc, char** argv) {
   const std::string program = "ch11_russian_roulette";

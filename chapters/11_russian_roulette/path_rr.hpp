@@ -1,6 +1,6 @@
 // path_rr: chapter 11's path tracer. Next-event estimation and BSDF sampling combined by multiple
 // importance sampling at every vertex (the shape of chapter 10), with the path's end decided by
-// Russian roulette (common/roulette.hpp) instead of, or in addition to, a fixed depth.
+// Russian roulette (common/roulette/roulette.hpp) instead of, or in addition to, a fixed depth.
 //
 // The estimator of the measurement (the rendering equation as a Neumann series, Kajiya 1986;
 // Veach 1997, 8.2 and 10.2; the lecture's slide 24, "randomly decide to absorb"): along one path
@@ -12,7 +12,7 @@
 // the BSDF ray weighted by w_bsdf, so that the two strategies for the same light count it once
 // (w_light + w_bsdf = 1). Delta lights (only NEE reaches them) and delta lobes (mirror, glass: only
 // the BSDF ray follows them) have weight 1. With survival_in_mis the BSDF strategy's pdf in both
-// weights is q p_bsdf (common/roulette.hpp).
+// weights is q p_bsdf (common/roulette/roulette.hpp).
 //
 // Depth (DESIGN.md): --max-depth K keeps paths with at most K scattering events. The camera ray's
 // hit is vertex 1; its light sample and its BSDF ray are scattering event 1. The roulette decision
@@ -24,19 +24,19 @@
 #include <functional>
 
 #include "chapters/11_russian_roulette/efficiency_roulette.hpp"
-#include "common/roulette.hpp"
-#include "common/bsdf.hpp"
-#include "common/camera_sample.hpp"
-#include "common/emission_weight.hpp"
-#include "common/film.hpp"
-#include "common/filter.hpp"
-#include "common/lights.hpp"
-#include "common/mis.hpp"
-#include "common/render.hpp"
+#include "common/bsdf/bsdf.hpp"
+#include "common/camera/camera_sample.hpp"
+#include "common/image/film.hpp"
+#include "common/image/filter.hpp"
+#include "common/lights/lights.hpp"
+#include "common/lights/surface_radiance.hpp"
+#include "common/mis/emission_weight.hpp"
+#include "common/mis/mis.hpp"
 #include "common/rng.hpp"
+#include "common/roulette/roulette.hpp"
+#include "common/run/render.hpp"
 #include "common/sampler.hpp"
 #include "common/shapes/hit.hpp"
-#include "common/surface_radiance.hpp"
 #include "common/world.hpp"
 
 namespace ris::ch11 {
@@ -102,7 +102,7 @@ struct PathTracerRR {
     PrevVertex prev;  // the camera ray: emitters seen directly count in full
     for (int vertex = 1;; ++vertex) {
       // Trace to the next vertex; the emission found there, MIS-weighted against NEE
-      // (common/emission_weight.hpp, chapter 10's exercise).
+      // (common/mis/emission_weight.hpp, chapter 10's exercise).
       ++*rays;
       SurfaceHit h;
       if (!world.intersect(ray, &h)) break;  // POV-Ray's default background: black
@@ -134,7 +134,7 @@ struct PathTracerRR {
       beta *= bs.weight;
       if (max_component(beta) <= 0.0f) break;  // (a NaN goes on, into L: the film counts it)
 
-      // Russian roulette on the continuation (common/roulette.hpp).
+      // Russian roulette on the continuation (common/roulette/roulette.hpp).
       d.beta = max_component(beta);
       const float q = survival_probability(roulette, d);
       if (q < 1.0f && !play_roulette(q, s.get_1d(SampleUse::Roulette), &beta)) break;

@@ -11,13 +11,13 @@
 
 #include "chapters/12_light_tracing/light_tracing.hpp"
 #include "chapters/12_light_tracing/patch_flux.hpp"
-#include "common/chapter_run.hpp"
-#include "common/cli.hpp"
-#include "common/film.hpp"
-#include "common/lights.hpp"
-#include "common/metrics.hpp"
-#include "common/output.hpp"
-#include "common/render.hpp"
+#include "common/image/film.hpp"
+#include "common/image/metrics.hpp"
+#include "common/lights/lights.hpp"
+#include "common/run/chapter_run.hpp"
+#include "common/run/cli.hpp"
+#include "common/run/output.hpp"
+#include "common/run/render.hpp"
 
 namespace {
 

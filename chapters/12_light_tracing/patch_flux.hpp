@@ -27,9 +27,9 @@
 #pragma once
 
 #include "chapters/12_light_tracing/light_tracing.hpp"
-#include "common/camera.hpp"
-#include "common/camera_sample.hpp"
-#include "common/filter.hpp"
+#include "common/camera/camera.hpp"
+#include "common/camera/camera_sample.hpp"
+#include "common/image/filter.hpp"
 
 namespace ris::ch12 {
 

@@ -5,7 +5,7 @@
 //
 // Per pixel sample, two random walks (subpaths.hpp): a camera subpath z_0 (the lens) z_1 z_2 ...
 // and a light subpath y_0 (on a light) y_1 y_2 ..., each of at most --max-depth scattering events
-// and ended early, optionally, by Russian roulette (common/roulette.hpp). Then every prefix pair
+// and ended early, optionally, by Russian roulette (common/roulette/roulette.hpp). Then every prefix pair
 // is joined (connections.hpp): strategy (s, t) takes y_0 .. y_{s-1} and z_0 .. z_{t-1} and makes a
 // path of n = s + t vertices, so a path of n vertices (n - 2 scattering events, at most K =
 // --max-depth) can come from any of its n strategies s = 0 .. n - 1 (t = n - s >= 1):
@@ -45,16 +45,16 @@
 #include "chapters/13_bidirectional/connections.hpp"
 #include "chapters/13_bidirectional/strategy_images.hpp"
 #include "chapters/13_bidirectional/subpaths.hpp"
-#include "common/camera.hpp"
-#include "common/camera_sample.hpp"
-#include "common/cli.hpp"
-#include "common/film.hpp"
-#include "common/filter.hpp"
-#include "common/image.hpp"
-#include "common/lights.hpp"
-#include "common/mis.hpp"
-#include "common/render.hpp"
-#include "common/roulette.hpp"
+#include "common/camera/camera.hpp"
+#include "common/camera/camera_sample.hpp"
+#include "common/image/film.hpp"
+#include "common/image/filter.hpp"
+#include "common/image/image.hpp"
+#include "common/lights/lights.hpp"
+#include "common/mis/mis.hpp"
+#include "common/roulette/roulette.hpp"
+#include "common/run/cli.hpp"
+#include "common/run/render.hpp"
 #include "common/sampler.hpp"
 #include "common/world.hpp"
 
@@ -89,7 +89,7 @@ inline Image film_image(const Film& film, uint64_t samples) {
 class Bidirectional {
  public:
   // camera: the image, a lens point only with an aperture, a shutter time (and the camera then)
-  // only when something moves (common/camera_sample.hpp).
+  // only when something moves (common/camera/camera_sample.hpp).
   Bidirectional(const World& world, const Lights& lights, const CameraRays& camera, const Options& o,
                 Film* film, StrategyImages* images, int threads)
       : world_(world),

@@ -11,16 +11,16 @@
 
 #include "chapters/13_bidirectional/bidirectional.hpp"
 #include "chapters/13_bidirectional/strategy_images.hpp"
-#include "common/chapter_run.hpp"
-#include "common/cli.hpp"
-#include "common/film.hpp"
-#include "common/image_io.hpp"
-#include "common/lights.hpp"
-#include "common/metrics.hpp"
-#include "common/mis.hpp"
-#include "common/output.hpp"
-#include "common/render.hpp"
-#include "common/roulette.hpp"
+#include "common/image/film.hpp"
+#include "common/image/image_io.hpp"
+#include "common/image/metrics.hpp"
+#include "common/lights/lights.hpp"
+#include "common/mis/mis.hpp"
+#include "common/roulette/roulette.hpp"
+#include "common/run/chapter_run.hpp"
+#include "common/run/cli.hpp"
+#include "common/run/output.hpp"
+#include "common/run/render.hpp"
 
 namespace {
 

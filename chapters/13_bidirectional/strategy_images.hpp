@@ -9,8 +9,8 @@
 #include <string>
 #include <vector>
 
-#include "common/film.hpp"
-#include "common/image.hpp"
+#include "common/image/film.hpp"
+#include "common/image/image.hpp"
 #include "common/math.hpp"
 
 namespace ris::ch13 {

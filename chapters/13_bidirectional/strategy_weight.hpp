@@ -13,7 +13,7 @@
 // lens point is the same factor in every strategy). The weight of strategy s is a heuristic of all
 // n_i p_i with n_i = 1 (one sample of every strategy per pixel sample: the t = 1 strategy's light
 // paths, W H per pass, cover the film as the camera paths do):
-//     w_s = h(p_s; p_0, ..., p_{n-1})      (common/mis.hpp: balance, power, cutoff, maximum).
+//     w_s = h(p_s; p_0, ..., p_{n-1})      (common/mis/mis.hpp: balance, power, cutoff, maximum).
 // h depends only on the ratios p_i / p_s, and those follow from the path one vertex at a time,
 // without ever forming a product (which over- or underflows for long paths):
 //     p_{i+1} / p_i = p_L(x_i) / p_E(x_i)                              (Veach 1997, ch. 10)
@@ -43,7 +43,7 @@
 #include <span>
 #include <stdexcept>  // the exercise stub throws std::logic_error
 
-#include "common/mis.hpp"
+#include "common/mis/mis.hpp"
 
 namespace ris::ch13 {
 

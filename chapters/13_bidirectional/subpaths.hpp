@@ -26,16 +26,16 @@
 #include <cmath>
 #include <cstdint>
 
-#include "common/bsdf.hpp"
-#include "common/camera.hpp"
-#include "common/emission.hpp"
-#include "common/lights.hpp"
+#include "common/bsdf/bsdf.hpp"
+#include "common/camera/camera.hpp"
+#include "common/lights/emission.hpp"
+#include "common/lights/lights.hpp"
+#include "common/lights/surface_radiance.hpp"
 #include "common/math.hpp"
-#include "common/roulette.hpp"
+#include "common/roulette/roulette.hpp"
 #include "common/sampler.hpp"
 #include "common/shapes/hit.hpp"
 #include "common/shapes/offset.hpp"
-#include "common/surface_radiance.hpp"
 #include "common/world.hpp"
 
 namespace ris::ch13 {
@@ -180,7 +180,7 @@ inline float nee_density(const Lights& lights, int light, const Vec3& p, const V
 struct Walks {
   const World& world;
   const Lights& lights;
-  RouletteParams roulette;  // after each BSDF sample (common/roulette.hpp; none: --max-depth alone)
+  RouletteParams roulette;  // after each BSDF sample (common/roulette/roulette.hpp; none: --max-depth alone)
 
   // The roulette decision after vertex k's BSDF sample: false when the walk ends. rel_beta: the
   // throughput's largest channel relative to the walk's start.

@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "common/camera.hpp"
+#include "common/camera/camera.hpp"
 #include "common/scene/sdl_tree.hpp"
 
 namespace ris::sdl {

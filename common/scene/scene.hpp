@@ -9,9 +9,9 @@
 #include <string>
 #include <vector>
 
-#include "common/camera.hpp"
-#include "common/scene/albedo_texture.hpp"
+#include "common/camera/camera.hpp"
 #include "common/math.hpp"
+#include "common/scene/albedo_texture.hpp"
 #include "common/scene/error.hpp"
 #include "common/shapes/plane.hpp"
 #include "common/shapes/primitive.hpp"

@@ -1,6 +1,6 @@
 // primitive: an analytic shape placed in the world by a fixed transform or by a motion over the
 // shutter, intersected at the ray's time. Triangles of static meshes do not come through here: the
-// BVH keeps them in its own compact fast path (common/bvh.hpp).
+// BVH keeps them in its own compact fast path (common/bvh/bvh.hpp).
 //
 // Motion bounds, and exactly what they guarantee. The object-space box is transformed at
 // kMotionSamples + 1 equally spaced times over [0, 1] (both ends included); the union of those

@@ -1,5 +1,5 @@
 // tessellate: static boxes and convex polygons as world-space triangles, so that they take the
-// BVH's fast triangle path (common/bvh.hpp) instead of a per-ray object-space transform.
+// BVH's fast triangle path (common/bvh/bvh.hpp) instead of a per-ray object-space transform.
 //
 // The triangles describe the same surface as the analytic shape to float rounding: box corners
 // are transformed once each, in double, and rounded once, so the faces that meet at an edge share

@@ -12,7 +12,7 @@
 #include <string>
 
 #include "chapters/10_path_mis/path_mis.hpp"
-#include "common/film.hpp"
+#include "common/image/film.hpp"
 #include "common/scene/loader.hpp"
 #include "tests/fuzz/scene_checks.hpp"
 

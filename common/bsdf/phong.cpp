@@ -1,0 +1,43 @@
+// phong: the modified Phong lobe of Lafortune and Willems 1994 (see phong.hpp).
+#include "common/bsdf/phong.hpp"
+
+#include <stdexcept>  // the student copy replaces the exercise by a throw
+
+#include "common/bsdf/fresnel.hpp"
+#include "common/sampling.hpp"
+
+namespace ris {
+
+float phong_one_minus_cos(const Vec3& wo, const Vec3& wi) {
+  const Vec3 d = wi - reflect_local(wo);
+  return 0.5f * glm::dot(d, d);
+}
+
+float phong_f(const Vec3& wo, const Vec3& wi, float n) {
+  if (wi.z <= 0) return 0.0f;
+  const float t = phong_one_minus_cos(wo, wi);
+  if (t >= 1) return 0.0f;
+  return (n + 2) * kInv2Pi * std::exp(n * std::log1p(-t));
+}
+
+float phong_pdf_sa(const Vec3& wo, const Vec3& wi, float n) {
+  if (wi.z <= 0) return 0.0f;
+  return pdf_sa_phong_lobe_from_one_minus_cos(phong_one_minus_cos(wo, wi), n);
+}
+
+bool sample_phong(const Vec3& wo, float n, Vec2 u, PhongSample* s) {
+  // BEGIN EXERCISE ch04/phong_sample
+  // Sample cos^n about the mirror direction r (Lafortune and Willems 1994, sec. 4), rotate the lobe
+  // frame onto r, and discard what falls below the horizon (the lobe is not clipped to the surface).
+  // f cos / pdf = (n + 2)/(n + 1) cos(theta_i): the cos^n of f and of the pdf cancel exactly.
+  const Vec3 lobe = sample_phong_lobe(u, n);
+  const Vec3 wi = Frame(reflect_local(wo)).to_world(lobe);
+  if (!(wi.z > 0)) return false;
+  s->wi = wi;
+  s->pdf_sa = pdf_sa_phong_lobe_from_one_minus_cos(one_minus_cos_theta(lobe), n);
+  s->weight = (n + 2) / (n + 1) * wi.z;
+  return s->pdf_sa > 0;
+  // END EXERCISE
+}
+
+}  // namespace ris
