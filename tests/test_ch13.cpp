@@ -208,8 +208,11 @@ double weight_sum(const MisParams& mis, const Lights& lights, const CameraDesc& 
     float weight = 0.0f;
     if (s == 0) {
       if (x0.kind != Vertex::Kind::Surface) continue;  // a point light is never hit
-      weight = path_weight(mis, nullptr, 0, zc.data(), t, emitter_hit_pdfs(lights, zc.data(), t),
-                           light_end(lights, x0.light), w);
+      weight = strategy_weight(
+          mis,
+          path_densities(nullptr, 0, zc.data(), t, emitter_hit_pdfs(lights, zc.data(), t),
+                         light_end(lights, x0.light), w),
+          0, w.ratio.data(), w.q.data());
     } else {
       std::vector<Vertex> y = replay_light_subpath(lights, x0, zc.data(), n, s);
       if (s == 1 && t >= 2) {
@@ -222,9 +225,12 @@ double weight_sum(const MisParams& mis, const Lights& lights, const CameraDesc& 
       }
       Vertex lens = camera_vertex(cam, plane, cam.location, 0.0f);
       const Vertex* camera = t == 1 ? &lens : zc.data();
-      weight = path_weight(mis, y.data(), s, camera, t,
-                           connection_pdfs(lights, plane, y.data(), s, camera, t),
-                           light_end(lights, x0.light), w);
+      weight =
+          strategy_weight(mis,
+                          path_densities(y.data(), s, camera, t,
+                                         connection_pdfs(lights, plane, y.data(), s, camera, t),
+                                         light_end(lights, x0.light), w),
+                          s, w.ratio.data(), w.q.data());
     }
     ++*possible;
     sum += weight;

@@ -1,42 +1,53 @@
-// connections: the strategies (s, t) of bidirectional path tracing. Strategy (s, t) joins the
-// first s vertices of the light subpath y to the first t vertices of the camera subpath z into a
-// path of n = s + t vertices, n - 2 scattering events (Veach 1997, 10.2):
+// connections: the four kinds of strategy (s, t) of bidirectional path tracing (bidirectional.hpp
+// says which is which) and the densities each one recomputes for its weight. Strategy (s, t) joins
+// the first s vertices of the light subpath y to the first t vertices of the camera subpath z into
+// a path of n = s + t vertices, n - 2 scattering events (Veach 1997, 10.2):
 //   (0, t)  the camera subpath found an emitter at z_{t-1} by itself (ch08's estimator);
-//   (1, t)  next-event estimation at z_{t-1}: a light point sampled from it (ch09, ch10), the
-//           seed's "essentially a form of bidirectional path tracing" (slide 24);
+//   (1, t)  next-event estimation at z_{t-1}: a light point sampled from it (ch09, ch10);
 //   (s, 1)  the light subpath's y_{s-1} joined to a point on the lens and splatted into the pixel
 //           it lands in (light tracing, ch12);
 //   (s, t)  y_{s-1} joined to z_{t-1} by a shadow ray, both BSDFs evaluated:
 //             beta_y f_y(w_in -> w) |n_g,y . w| |n_s,z . w| / d^2  f_z(w -> wo) beta_z
 //           (the light end's cosine against its geometric normal: Veach's adjoint correction, 5.3).
-// Each gives its unweighted contribution f / p and its MIS weight (strategy_weight.hpp) from the
-// densities of both walks, which the join completes: the light walk's density of the camera end
-// and of the vertex after it, and the camera walk's density of the light end and the vertex before
-// it (pbrt-v4's MISWeight updates the same four).
+// Each gives its unweighted contribution f / p and the densities of the path it made under both
+// walks (PathDensities), which the join completes: the light walk's density of the camera end and
+// of the vertex after it, and the camera walk's density of the light end and the vertex before it
+// (pbrt-v4's MISWeight updates the same four). The weight itself is bidirectional.hpp's.
 #pragma once
 
 #include <cmath>
 #include <cstdint>
 #include <vector>
 
-#include "chapters/13_bidirectional/strategy_weight.hpp"
 #include "chapters/13_bidirectional/subpaths.hpp"
 #include "common/camera/camera.hpp"
 #include "common/camera/camera_connection.hpp"
 #include "common/lights/emission.hpp"
 #include "common/lights/lights.hpp"
-#include "common/mis/mis.hpp"
 #include "common/sampler.hpp"
 #include "common/shapes/hit.hpp"
 #include "common/world.hpp"
 
 namespace ris::ch13 {
 
+// The densities of one complete path x_0 .. x_{n-1} under both walks, as the connection of the
+// strategy being weighted sees them (x_0 on a light, x_{n-1} the camera; bidirectional.hpp).
+struct PathDensities {
+  int n = 0;                          // vertices (0: not weighted, --strategy)
+  const float* pdf_light = nullptr;   // [n] p_L(x_j), per unit area
+  const float* pdf_camera = nullptr;  // [n] p_E(x_j), per unit area (x_{n-1}: 1)
+  const uint8_t* delta = nullptr;     // [n] x_j cannot be an end of a connection (1)
+  bool light_hittable = false;        // strategy 0 can find x_0 (x_0 is a surface)
+  bool light_emits = false;           // strategies that start a light walk at x_0 exist
+  bool light_samplable = false;       // next-event estimation can pick x_0 (strategy 1, n >= 3)
+  float nee_over_emission = 1.0f;     // p_nee(x_0 | x_1) / p_L(x_0)
+};
+
 // What one strategy gives for the current pair of subpaths.
 struct Contribution {
-  Rgb value{0.0f};      // unweighted: the path's contribution over its density (0: nothing)
-  float weight = 0.0f;  // its MIS weight
-  Vec2 film{0.0f};      // t = 1: where on the film it lands
+  Rgb value{0.0f};     // unweighted: the path's contribution over its density (0: nothing)
+  PathDensities path;  // the densities its MIS weight is computed from
+  Vec2 film{0.0f};     // t = 1: where on the film it lands
 };
 
 // The densities of the other walk near a join, for PathDensities (x_s the camera end, x_{s-1} the
@@ -121,10 +132,10 @@ struct WeightScratch {
         ratio(max_vertices) {}
 };
 
-// The MIS weight of strategy (s, t): the subpaths' stored densities (y[0..s-1], z[0..t-1]) with
+// The densities of strategy (s, t)'s path: the subpaths' stored ones (y[0..s-1], z[0..t-1]) with
 // the join's recomputed ones in their places, the connection's two ends marked connectable.
-inline float path_weight(const MisParams& mis, const Vertex* y, int s, const Vertex* z, int t,
-                         const ConnectionPdfs& c, LightEnd end, WeightScratch& w) {
+inline PathDensities path_densities(const Vertex* y, int s, const Vertex* z, int t,
+                                    const ConnectionPdfs& c, LightEnd end, WeightScratch& w) {
   const int n = s + t;
   float* pl = w.pdf_light.data();
   float* pc = w.pdf_camera.data();
@@ -159,7 +170,7 @@ inline float path_weight(const MisParams& mis, const Vertex* y, int s, const Ver
   path.light_emits = end.emits;
   path.light_samplable = end.samplable;
   path.nee_over_emission = c.nee_over_emission;
-  return strategy_weight(mis, path, s, w.ratio.data(), w.q.data());
+  return path;
 }
 
 // The next-event sample as the light end of strategy (1, t).
@@ -174,18 +185,17 @@ inline Vertex nee_vertex(const Lights& lights, const LightSample& ls) {
   return v;
 }
 
-// The contributions of the four kinds of strategy. `weighted` false: every weight is 1 (a single
-// strategy rendered alone, --strategy).
+// The contributions of the four kinds of strategy. `weighted` false: no densities (a single
+// strategy rendered alone, --strategy, has weight 1).
 struct Connections {
   const World& world;
   const Lights& lights;
   int width = 0, height = 0;
-  MisParams mis;
   bool weighted = true;
 
-  float weight(const Vertex* y, int s, const Vertex* z, int t, const ConnectionPdfs& c, int light,
-               WeightScratch& w) const {
-    return weighted ? path_weight(mis, y, s, z, t, c, light_end(lights, light), w) : 1.0f;
+  PathDensities densities(const Vertex* y, int s, const Vertex* z, int t, const ConnectionPdfs& c,
+                          int light, WeightScratch& w) const {
+    return weighted ? path_densities(y, s, z, t, c, light_end(lights, light), w) : PathDensities{};
   }
 
   // (0, t): the emission the camera subpath found at z_{t-1}.
@@ -194,7 +204,7 @@ struct Connections {
     Contribution c;
     if (carries_nothing(e.le)) return c;
     c.value = e.beta * e.le;
-    c.weight = weight(nullptr, 0, z, t, emitter_hit_pdfs(lights, z, t), e.light, w);
+    c.path = densities(nullptr, 0, z, t, emitter_hit_pdfs(lights, z, t), e.light, w);
     return c;
   }
 
@@ -215,8 +225,8 @@ struct Connections {
     if (world.occluded(shadow_ray(v.sh.hit, v.receiver, v.wo, ls))) return c;
     c.value = v.beta * f * ls.L * (v.bsdf.abs_cos(ls.wi) / ls.pdf_sa);
     const Vertex light = nee_vertex(lights, ls);
-    c.weight =
-        weight(&light, 1, z, t, connection_pdfs(lights, FilmPlane{}, &light, 1, z, t), ls.light, w);
+    c.path = densities(&light, 1, z, t, connection_pdfs(lights, FilmPlane{}, &light, 1, z, t),
+                       ls.light, w);
     return c;
   }
 
@@ -249,8 +259,8 @@ struct Connections {
     c.film = cc.film;
     const FilmPlane plane = film_plane(cam);
     const Vertex lens = camera_vertex(cam, plane, cc.p_lens, v.sh.hit.time);
-    c.weight =
-        weight(y, s, &lens, 1, connection_pdfs(lights, plane, y, s, &lens, 1), y[0].light, w);
+    c.path =
+        densities(y, s, &lens, 1, connection_pdfs(lights, plane, y, s, &lens, 1), y[0].light, w);
     return c;
   }
 
@@ -270,7 +280,7 @@ struct Connections {
     if (carries_nothing(c.value)) return Contribution{};
     ++*rays;
     if (world.occluded(spawn_ray_to(a.sh.hit, b.sh.hit))) return Contribution{};
-    c.weight = weight(y, s, z, t, connection_pdfs(lights, FilmPlane{}, y, s, z, t), y[0].light, w);
+    c.path = densities(y, s, z, t, connection_pdfs(lights, FilmPlane{}, y, s, z, t), y[0].light, w);
     return c;
   }
 };

@@ -1,10 +1,13 @@
-// strategy_images: one image per strategy (s, t), weighted and unweighted, as Veach's Figure 10.3
-// shows them (1997, 10.3): --strategies-out DIR. Strategy (s, t) of paths with n = s + t vertices
-// is image index(s, t); a weighted image holds sum_samples w C / samples of that strategy alone,
-// so the weighted images of all strategies sum to the full image, and an unweighted one is what
-// that strategy would render by itself (--strategy S,T; biased low where it is not complete).
+// strategy_images: the images of bidirectional path tracing's films. film_image: a film's pixel
+// means (the t >= 2 strategies) plus its splats (t = 1). StrategyImages: one image per strategy
+// (s, t), weighted and unweighted, as Veach's Figure 10.3 shows them (1997, 10.3):
+// --strategies-out DIR. Strategy (s, t) of paths with n = s + t vertices is image index(s, t); a
+// weighted image holds sum_samples w C / samples of that strategy alone, so the weighted images of
+// all strategies sum to the full image, and an unweighted one is what that strategy would render
+// by itself (--strategy S,T; biased low where it is not complete).
 #pragma once
 
+#include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
@@ -14,6 +17,17 @@
 #include "common/math.hpp"
 
 namespace ris::ch13 {
+
+// The image of a film that holds a render loop's means (the t >= 2 strategies) and splats (t = 1)
+// of `samples` pixel samples: mean + splat sums x W H / samples. One light path per pixel sample,
+// W H per pass, as ch12 does.
+inline Image film_image(const Film& film, uint64_t samples) {
+  Image image = film.mean_image();
+  const double pixels = static_cast<double>(film.width()) * film.height();
+  const Image splats = film.splat_image(samples > 0 ? pixels / static_cast<double>(samples) : 0.0);
+  for (size_t i = 0; i < image.pixel_count(); ++i) image.pixels()[i] += splats.pixels()[i];
+  return image;
+}
 
 // One pixel sample's contributions of the strategies with t >= 2 (they go to the sample's pixel).
 struct StrategyValues {
