@@ -1,8 +1,8 @@
-// Tests for common/bsdf (with common/bsdf/phong and common/bsdf/fresnel): Lambert's zero-variance weight, the
-// modified Phong albedo table of docs/analytic-oracles.md § A.9, chi-square fits of sample()
-// against pdf_sa(), weight = eval |cos| / pdf, energy bounds, the smooth dielectric (Fresnel
-// against Hecht's forms, total internal reflection, the F-split, Snell's law, the adjoint of Veach
-// 1997 ch. 5, the slab transmittance (1 - R)/(1 + R)) and the hard cases of D.6 and D.8.
+// Tests for common/bsdf (with common/bsdf/phong and common/bsdf/fresnel): Lambert's zero-variance
+// weight, the modified Phong albedo table of docs/analytic-oracles.md § A.9, chi-square fits of
+// sample() against pdf_sa(), weight = eval |cos| / pdf, energy bounds, the smooth dielectric
+// (Fresnel against Hecht's forms, total internal reflection, the F-split, Snell's law, the adjoint
+// of Veach 1997 ch. 5, the slab transmittance (1 - R)/(1 + R)) and the hard cases of D.6 and D.8.
 #include <catch2/catch.hpp>
 
 #include <cmath>

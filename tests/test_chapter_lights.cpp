@@ -1,6 +1,6 @@
 // Every chapter that samples lights refuses, before any work, a scene whose emitters Lights cannot
-// sample for it (common/run/chapter_scene.hpp load_chapter_lights): "PROGRAM: error: SCENE: why", exit
-// 2, nothing written. Here an emissive sphere that moves over the shutter. And each takes
+// sample for it (common/run/chapter_scene.hpp load_chapter_lights): "PROGRAM: error: SCENE: why",
+// exit 2, nothing written. Here an emissive sphere that moves over the shutter. And each takes
 // --light-selection power|uniform and names the choice in its stats.
 #include <sys/wait.h>
 

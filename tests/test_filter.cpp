@@ -1,6 +1,6 @@
-// Pixel filters (common/image/filter): each integrates to 1 with the closed-form second moment, each FIS
-// warp passes chi-square against its own density and round-trips, and the tent (the ch02 exercise)
-// hits its inverse CDF's closed-form values.
+// Pixel filters (common/image/filter): each integrates to 1 with the closed-form second moment,
+// each FIS warp passes chi-square against its own density and round-trips, and the tent (the ch02
+// exercise) hits its inverse CDF's closed-form values.
 #include <catch2/catch.hpp>
 #include <cmath>
 

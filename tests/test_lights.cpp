@@ -1,8 +1,9 @@
-// Light sampling (common/lights/lights.hpp) against closed forms: irradiance E(x) = mean of L cos / pdf_sa
-// without occlusion, by z-tests with the estimator's own standard error (docs/analytic-oracles.md § A.1-A.3),
-// in both sampling modes; the cone estimator's variance (A.2); selection by power and uniform (pmfs
-// that sum to 1, counts that follow them); pdf_sa of MIS equal to the sampler's for every light kind
-// and both selections; tiny, huge, enclosing and horizon lights; emission sampling.
+// Light sampling (common/lights/lights.hpp) against closed forms: irradiance E(x) = mean of L cos /
+// pdf_sa without occlusion, by z-tests with the estimator's own standard error
+// (docs/analytic-oracles.md § A.1-A.3), in both sampling modes; the cone estimator's variance
+// (A.2); selection by power and uniform (pmfs that sum to 1, counts that follow them); pdf_sa of
+// MIS equal to the sampler's for every light kind and both selections; tiny, huge, enclosing and
+// horizon lights; emission sampling.
 #include <catch2/catch.hpp>
 
 #include <algorithm>

@@ -1,6 +1,6 @@
-// Tests of common/run/render: a synthetic render of an analytic integrand per pixel (bit-identical for
-// any thread count, tile order and tile size; its mean within a z-test of the closed form), the time
-// budget, SIGINT, exceptions, and no allocation per sample.
+// Tests of common/run/render: a synthetic render of an analytic integrand per pixel (bit-identical
+// for any thread count, tile order and tile size; its mean within a z-test of the closed form), the
+// time budget, SIGINT, exceptions, and no allocation per sample.
 #include <catch2/catch.hpp>
 
 #include <sys/syscall.h>

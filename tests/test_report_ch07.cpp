@@ -2,10 +2,10 @@
 // fixture of a 4 x 2 image, whose reference CSV has one plate pixel over each light (x = -3, -1,
 // 1, 3) and four floor pixels, and runs whose linear images are off by known amounts, checks the
 // strips (by the world x of the point seen, edges at -2.5, 0, 2.5), MSE and relMSE (epsilon 0.01,
-// as common/image/metrics.hpp) per strip, on the plates and over the image, the reference's own error
-// from its std_error, the flag where that error exceeds a quarter of the compared one (in RMSE),
-// the seeds of a run found by name, and the mean and sd over them of errors and of the efficiency
-// 1 / (error x seconds) of the equal-time runs, with the reference's own error removed.
+// as common/image/metrics.hpp) per strip, on the plates and over the image, the reference's own
+// error from its std_error, the flag where that error exceeds a quarter of the compared one (in
+// RMSE), the seeds of a run found by name, and the mean and sd over them of errors and of the
+// efficiency 1 / (error x seconds) of the equal-time runs, with the reference's own error removed.
 #include <sys/wait.h>
 
 #include <catch2/catch.hpp>

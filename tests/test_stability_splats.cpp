@@ -1,8 +1,9 @@
-// Hard cases of the light tracer's film (common/image/film.hpp, exact_sum.hpp): splats from 1e-30 to
-// 1e30 sum to what an independent extended-precision sum of the sorted values gives, in any thread
-// order; a cancellation of 1e30 against itself keeps the 1e-30s under it; and ch12's image of an
-// enclosure whose emission is scaled by 2^24 is its image at unit emission times 2^24, bit for bit
-// (every splat scales exactly, so only an exact film keeps it; fixed point wrapped or dropped them).
+// Hard cases of the light tracer's film (common/image/film.hpp, exact_sum.hpp): splats from 1e-30
+// to 1e30 sum to what an independent extended-precision sum of the sorted values gives, in any
+// thread order; a cancellation of 1e30 against itself keeps the 1e-30s under it; and ch12's image
+// of an enclosure whose emission is scaled by 2^24 is its image at unit emission times 2^24, bit
+// for bit (every splat scales exactly, so only an exact film keeps it; fixed point wrapped or
+// dropped them).
 #include <catch2/catch.hpp>
 
 #include <algorithm>

@@ -11,10 +11,11 @@
 //   power    w_i = q_i^beta / sum_k q_k^beta                          (9.2.4, beta = 2 recommended)
 //   cutoff   w_i = 0 if q_i < alpha q_max, else q_i / sum_{q_k >= alpha q_max} q_k
 //   maximum  w_i = 1 if q_i = q_max, else 0 (ties share the weight)
-// A tie is r_k = q_k / q_max >= 1 - rule.tie (relative, common/mis/mis.hpp "Ties"): two strategies that
-// evaluate the same pdfs with different rounding then still rank them alike; cutoff's threshold
-// is alpha (1 - tie), so that alpha = 1 is the maximum heuristic.
-// The renderer's version is common/mis/mis.hpp (float); this is the same rule in double, written out.
+// A tie is r_k = q_k / q_max >= 1 - rule.tie (relative, common/mis/mis.hpp "Ties"): two strategies
+// that evaluate the same pdfs with different rounding then still rank them alike; cutoff's
+// threshold is alpha (1 - tie), so that alpha = 1 is the maximum heuristic.
+// The renderer's version is common/mis/mis.hpp (float); this is the same rule in double, written
+// out.
 #pragma once
 
 #include <cmath>

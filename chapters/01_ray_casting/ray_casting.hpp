@@ -105,8 +105,9 @@ inline Rgb shade(const SurfaceHit& h, const Ray& ray, Aov aov) {
   return eye_light(h, ray.dir);
 }
 
-// One pixel sample: the camera ray, its closest hit, the AOV (the render loop of common/run/render.hpp
-// calls it for every pixel sample; the film averages the samples: the box filter).
+// One pixel sample: the camera ray, its closest hit, the AOV (the render loop of
+// common/run/render.hpp calls it for every pixel sample; the film averages the samples: the box
+// filter).
 struct RayCaster {
   const World& world;
   CameraRays camera;  // without lens and shutter: camera_rays(scene, w, h, {.lens = false, .shutter

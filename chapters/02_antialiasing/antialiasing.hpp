@@ -13,9 +13,9 @@
 //    crossed by an edge, where only the strata the edge passes through contribute variance (about
 //    sqrt(N) of the N), the RMSE falls as N^-3/4 (Mitchell 1996, "Consequences of stratified
 //    sampling in graphics"; Owen 1997 for scrambled nets). tests/test_ch02.cpp measures the slopes.
-// 2. Which W (common/image/filter.hpp): box, tent (radius 1 pixel) or a truncated Gaussian (sigma 1/2,
-//    radius 3 sigma). Wider filters blur slightly but suppress the aliasing of the box. They are
-//    applied by filter importance sampling (Ernst et al. 2006): the film position is
+// 2. Which W (common/image/filter.hpp): box, tent (radius 1 pixel) or a truncated Gaussian
+//    (sigma 1/2, radius 3 sigma). Wider filters blur slightly but suppress the aliasing of the
+//    box. They are applied by filter importance sampling (Ernst et al. 2006): the film position is
 //        x = c_j + d,  d ~ W,   and the estimate  W(d) L(x) / pdf_area(d) = L(x),
 //    so every sample has weight 1 and the pixel value is the plain mean of its N samples.
 //    Samples of neighbouring pixels overlap (the tent's footprint is 2 x 2 pixels) but each is

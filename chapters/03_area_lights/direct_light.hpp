@@ -78,8 +78,8 @@ inline Rgb direct_light(const World& world, const Lights& lights, const SurfaceH
 }
 
 // One pixel sample: a camera ray through a film position drawn from the pixel filter (box unless
-// told; filter importance sampling, common/image/filter.hpp), its first hit, emission seen directly plus
-// direct light.
+// told; filter importance sampling, common/image/filter.hpp), its first hit, emission seen directly
+// plus direct light.
 struct DirectLighting {
   const World& world;
   const Lights& lights;

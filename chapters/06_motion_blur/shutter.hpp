@@ -8,8 +8,8 @@
 // gets a time t uniform over the shutter from the sampler's Time dimension; the camera is evaluated
 // at t (a moving camera), the ray carries t and World intersects every moving shape where it is at
 // t. Every other chapter that simulates the shutter draws the same sample through the camera
-// sample of common/camera/camera_sample.hpp (CameraRays), so chapters 03 on blur a moving camera and moving
-// shapes as this one does (tests/test_moving_camera.cpp).
+// sample of common/camera/camera_sample.hpp (CameraRays), so chapters 03 on blur a moving camera
+// and moving shapes as this one does (tests/test_moving_camera.cpp).
 //
 // What it does to the image (docs/analytic-oracles.md § A.8): an emitter of width w sliding
 // by D over the shutter covers each pixel for a fraction of the time, and the pixel's value is that

@@ -88,7 +88,8 @@ struct MisOptions {
 inline constexpr int kMaxDeltaBounces = 8;
 
 // The material split into what direct-light sampling estimates (Lambert and Phong) and the delta
-// lobes that the camera path follows (mirror, glass): smooth_lobes and delta_lobes (common/bsdf/bsdf.hpp).
+// lobes that the camera path follows (mirror, glass): smooth_lobes and delta_lobes
+// (common/bsdf/bsdf.hpp).
 
 // The weight of a sample of technique `self` with per-steradian pdf pdf_self, when the other
 // technique would have produced the same direction with pdf pdf_other. n_self and n_other are the

@@ -75,8 +75,8 @@ struct NextEventTracer {
   int max_depth = kDefaultMaxDepth;  // K: at most K scattering events
 
   // One pixel sample: the camera ray through a film position drawn from the box filter (filter
-  // importance sampling, common/image/filter.hpp), a lens point only with an aperture, a time only when
-  // something moves (DESIGN.md promise 3).
+  // importance sampling, common/image/filter.hpp), a lens point only with an aperture, a time only
+  // when something moves (DESIGN.md promise 3).
   Rgb operator()(int px, int py, ThreadContext& ctx) const {
     Sampler& s = ctx.sampler;
     const Vec2 film_pos = filter_film_position(FilterKind::Box, px, py, s.get_2d(SampleUse::Pixel));

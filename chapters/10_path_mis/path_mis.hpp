@@ -11,17 +11,18 @@
 // r^K)). A path x0 (camera), x1, x2, ... carries the throughput beta = prod f |cos| / pdf_sa of its
 // BSDF-sampled segments. At every vertex x_k (k <= K - 1 scatterings behind it) two strategies
 // reach the emitters with one more scattering event:
-//   light sampling  a light chosen by power or uniformly and a point on it (common/lights/lights.hpp),
+//   light sampling  a light chosen by power or uniformly and a point on it
+//                   (common/lights/lights.hpp),
 //                   pdf p_light; contribution beta f(wo, wi) L |cos| V / p_light, weight w_light;
 //   BSDF sampling   the direction that also extends the path, pdf p_bsdf; when the ray hits an
 //                   emitter the contribution is beta' Le (beta' includes the new segment), weight
 //                   w_bsdf.
 // Both estimate the same integral, so any weights with w_light + w_bsdf = 1 wherever f Le != 0
 // keep the sum unbiased (Veach 1997, 9.2.1, the multi-sample model with n_light = n_bsdf = 1):
-//     w_s = h(p_s, p_other)   (common/mis/mis.hpp: balance, power (default, beta 2), cutoff, maximum).
-// Both pdfs are per steradian at x_k: p_light of the light sample's direction includes the
-// selection pmf; when a BSDF ray hits an emitter, Lights::pdf_sa gives the p_light with which light
-// sampling would have produced that very direction.
+//     w_s = h(p_s, p_other)   (common/mis/mis.hpp: balance, power (default, beta 2), cutoff,
+// maximum). Both pdfs are per steradian at x_k: p_light of the light sample's direction includes
+// the selection pmf; when a BSDF ray hits an emitter, Lights::pdf_sa gives the p_light with which
+// light sampling would have produced that very direction.
 //
 // Delta cases take weight 1 for the only strategy that produces them (Veach 1997, 9.2.4; pbrt-v4
 // IsDeltaLight): a delta light (POV light_source, area_light lightlets, ris.inc PointLight) is

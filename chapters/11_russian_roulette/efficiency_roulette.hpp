@@ -22,9 +22,9 @@
 // product V C by C dVar + V dCost; setting its derivative in q to zero,
 //     -C beta^2 s / q^2 + V c = 0   =>   q* = beta sqrt(s C / (c V)) = beta / delta,
 //     delta = sqrt( (V / C) (c / s) ),
-// clamped to [kMinSurvival, 1] (common/roulette/roulette.hpp). The continuation is worth keeping when its
-// second moment per ray (s / c) is large against the pixel's variance per ray (V / C): a noisy
-// pixel can afford to kill more, a smooth one cannot.
+// clamped to [kMinSurvival, 1] (common/roulette/roulette.hpp). The continuation is worth keeping
+// when its second moment per ray (s / c) is large against the pixel's variance per ray (V / C): a
+// noisy pixel can afford to kill more, a smooth one cannot.
 //
 // The pilot pass. Before the image, pilot_spp samples per pixel are taken with throughput roulette
 // (threshold 0.01, the slides' rule) and other random numbers (seed hashed), and per 8x8-pixel

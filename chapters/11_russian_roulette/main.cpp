@@ -1,6 +1,7 @@
 // ch11_russian_roulette: the NEE + MIS path tracer whose paths end by a fixed depth or by Russian
 // roulette (constant, albedo, throughput, efficiency-optimised). The idea is in
-// common/roulette/roulette.hpp, efficiency_roulette.hpp and path_rr.hpp; README.md says what to look at.
+// common/roulette/roulette.hpp, efficiency_roulette.hpp and path_rr.hpp; README.md says what to
+// look at.
 #include <algorithm>
 #include <functional>
 #include <string>

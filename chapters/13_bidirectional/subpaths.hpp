@@ -180,7 +180,8 @@ inline float nee_density(const Lights& lights, int light, const Vec3& p, const V
 struct Walks {
   const World& world;
   const Lights& lights;
-  RouletteParams roulette;  // after each BSDF sample (common/roulette/roulette.hpp; none: --max-depth alone)
+  // After each BSDF sample (common/roulette/roulette.hpp; none: --max-depth alone).
+  RouletteParams roulette;
 
   // The roulette decision after vertex k's BSDF sample: false when the walk ends. rel_beta: the
   // throughput's largest channel relative to the walk's start.

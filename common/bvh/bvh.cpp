@@ -63,8 +63,8 @@ RIS_TARGET_AVX inline int slab_test_wide(const Bvh8Node& node, const RaySlabs& s
   return slab_test8(node, slabs, tmax, t);
 }
 
-// The same loop over the wide layouts (common/bvh/bvh_wide.hpp). A node's W boxes are tested at once.
-// One child hit: it is visited next. More: they are pushed, sorted by entry distance with the
+// The same loop over the wide layouts (common/bvh/bvh_wide.hpp). A node's W boxes are tested at
+// once. One child hit: it is visited next. More: they are pushed, sorted by entry distance with the
 // nearest on top, and the nearest is popped and visited next; each entry keeps its entry distance,
 // so that a popped entry farther than the closest hit found so far is dropped unopened. Leaves are
 // visited like nodes, as (first, count) entries. (Always inlined into traverse4 and traverse8, so

@@ -8,9 +8,9 @@
 //
 // The measuring equation over the lens and the shutter (the lecture's slides 16, 19 and 21):
 //     I_j = integral over shutter, lens and film of  W(x - c_j) L(x, l, t) dx dl dt,
-// one lens point l uniform on the aperture (the Lens dimension, common/camera/camera.hpp's concentric
-// map) and one time t uniform over the open shutter [0, 1] (the Time dimension: the shutter is a
-// box in time, weight 1) per camera ray. The camera is the scene's at time t
+// one lens point l uniform on the aperture (the Lens dimension, common/camera/camera.hpp's
+// concentric map) and one time t uniform over the open shutter [0, 1] (the Time dimension: the
+// shutter is a box in time, weight 1) per camera ray. The camera is the scene's at time t
 // (Scene::camera_at_time: a camera whose placement goes through `clock` moves), and the ray carries
 // t, so World intersects every moving shape where it is then. Chapters 01 and 02 leave out the lens
 // and the shutter, chapter 05 the shutter (their subjects come later): ChapterRun::camera_rays says

@@ -6,10 +6,10 @@
 // At vertex x_{k-1} two strategies reach an emitter point y with one more scattering event: the
 // light sample (pdf p_light per steradian at x_{k-1}, selection pmf included) and the BSDF ray
 // (pdf p_bsdf). When the BSDF ray hits y, its emission counts with w_bsdf = h(p_bsdf, p_light)
-// (common/mis/mis.hpp), p_light being the pdf with which light sampling at x_{k-1} would have chosen
-// y: then w_light + w_bsdf = 1 and the light counts once. Only one strategy produces what a delta
-// lobe (mirror, glass) or the camera ray sees, and an emitter that is not one of the lights (an
-// infinite emissive plane): that emission counts in full, weight 1.
+// (common/mis/mis.hpp), p_light being the pdf with which light sampling at x_{k-1} would have
+// chosen y: then w_light + w_bsdf = 1 and the light counts once. Only one strategy produces what a
+// delta lobe (mirror, glass) or the camera ray sees, and an emitter that is not one of the lights
+// (an infinite emissive plane): that emission counts in full, weight 1.
 #pragma once
 
 #include "common/lights/lights.hpp"

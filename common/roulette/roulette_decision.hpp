@@ -1,8 +1,8 @@
 // roulette_decision: the Russian roulette decision (Arvo and Kirk 1990; Veach 1997, 2.7.2; the
 // lecture's slide 13, Russian roulette), chapter 11's exercise. Chapter 11's path tracer,
 // chapter 12's light tracer and chapter 13's subpaths end with it; how q is chosen:
-// common/roulette/roulette.hpp (constant, albedo, throughput, efficiency-optimised; chapter 12 keeps its own
-// throughput rule).
+// common/roulette/roulette.hpp (constant, albedo, throughput, efficiency-optimised; chapter 12
+// keeps its own throughput rule).
 #pragma once
 
 #include "common/math.hpp"

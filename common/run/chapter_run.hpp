@@ -49,10 +49,10 @@ class ChapterRun {
   ChapterRun(const ChapterRun&) = delete;
   ChapterRun& operator=(const ChapterRun&) = delete;
 
-  // 1. The memory check: render_memory_bytes() above memory_limit_bytes() (common/run/memory.hpp) is
-  //    "PROGRAM: error: --size WxH needs about ..." before anything is allocated. Then the scene of
-  //    --size/--include/SCENE (load_chapter_scene); its warnings on stderr. false: the error was
-  //    printed, main returns 2.
+  // 1. The memory check: render_memory_bytes() above memory_limit_bytes() (common/run/memory.hpp)
+  //    is "PROGRAM: error: --size WxH needs about ..." before anything is allocated. Then the
+  //    scene of --size/--include/SCENE (load_chapter_scene); its warnings on stderr. false: the
+  //    error was printed, main returns 2.
   //    A scene with an environment (background / sky_sphere) is refused at the background, exit 2,
   //    unless the chapter simulates it (`environment` true: ch10).
   [[nodiscard]] bool load_scene(bool environment = false);
@@ -64,9 +64,9 @@ class ChapterRun {
   //    warnings go to stderr.
   void build_world();
 
-  // 4. The camera rays of --size (common/camera/camera_sample.hpp), simulating what `simulated` allows of
-  //    what the scene calls for; each effect left out is a warning on stderr, "PROGRAM: warning:
-  //    the camera has an aperture ...". After load_scene().
+  // 4. The camera rays of --size (common/camera/camera_sample.hpp), simulating what `simulated`
+  //    allows of what the scene calls for; each effect left out is a warning on stderr,
+  //    "PROGRAM: warning: the camera has an aperture ...". After load_scene().
   CameraRays camera_rays(CameraEffects simulated = {}) const;
 
   const std::string& program() const { return program_; }
