@@ -131,6 +131,14 @@ RIS_TARGET_AVX void traverse8(const std::span<const Bvh8Node> nodes, const RaySl
 }  // namespace
 
 Bvh::Bvh(const SceneGeometry& geometry, int threads, BvhLayout layout) : layout_(layout) {
+  build(geometry, nullptr, threads);
+}
+
+Bvh::Bvh(SceneGeometry&& geometry, int threads, BvhLayout layout) : layout_(layout) {
+  build(geometry, &geometry.triangles, threads);
+}
+
+void Bvh::build(const SceneGeometry& geometry, std::vector<Triangle>* release, int threads) {
   num_triangles_ = static_cast<uint32_t>(geometry.triangles.size());
   num_shapes_ = static_cast<uint32_t>(geometry.shapes.size());
 
@@ -139,6 +147,8 @@ Bvh::Bvh(const SceneGeometry& geometry, int threads, BvhLayout layout) : layout_
   BvhTree tree = build_bvh_tree(geometry.triangles, threads, 4);
   tri_count_ = static_cast<uint32_t>(tree.order.size());
   fill_triangle_groups(geometry.triangles, tree, threads);
+  tree.order = BigVector<uint32_t>();  // the leaves' ids are in tri_ids_ now
+  if (release) *release = std::vector<Triangle>();
   if (layout_ == BvhLayout::Wide8 && !cpu_has_avx()) layout_ = BvhLayout::Wide4;
   if (layout_ == BvhLayout::Wide8)
     tri_nodes8_ = collapse_to_wide<8>(tree.nodes, threads);

@@ -111,6 +111,11 @@ class Bvh {
   Bvh() = default;
   // Wide8 without AVX falls back to Wide4 (layout() says which was built).
   explicit Bvh(const SceneGeometry& geometry, int threads = 0, BvhLayout layout = fastest_bvh_layout());
+  // The same from a geometry the Bvh may consume: its triangles (and the leaf order) are released
+  // once they are copied into the leaves, before the wide nodes are built, which is when a large
+  // mesh's build peaks in memory (bench_load, 1M triangles: the World's peak 36 bytes per
+  // triangle lower).
+  explicit Bvh(SceneGeometry&& geometry, int threads = 0, BvhLayout layout = fastest_bvh_layout());
 
   // The closest hit in (0, ray.tmax) at ray.time; fills every field of hit.
   bool intersect(const Ray& ray, Hit& hit) const;
@@ -133,6 +138,8 @@ class Bvh {
  private:
   // Moves the leaves of the triangle tree to groups of four: fills tri4_ and tri_ids_ and makes
   // each leaf's offset its first lane.
+  // Both constructors; release: the caller's triangles, emptied as soon as the leaves hold them.
+  void build(const SceneGeometry& geometry, std::vector<Triangle>* release, int threads);
   void fill_triangle_groups(const std::vector<Triangle>& triangles, BvhTree& tree, int threads);
   template <bool kAnyHit>
   bool trace_triangles(const Ray& ray, const RaySlabs& slabs, float& tmax, uint32_t& best,

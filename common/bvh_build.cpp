@@ -23,6 +23,7 @@
 #include "common/bvh_parallel.hpp"
 
 #include <algorithm>
+#include <memory>
 #include <numeric>
 
 namespace ris {
@@ -67,11 +68,13 @@ class Builder {
                      [&](size_t a, size_t b) { return tasks_[a].range.size() > tasks_[b].range.size(); });
     // A binary tree of n leaves has 2n - 1 nodes: the task over primitives [begin, end) fills
     // the region [2 begin, 2 end) of one scratch array (the tasks' ranges are disjoint).
-    BigVector<BvhNode> scratch(2 * size_t(root.size()));
+    // In ordinary pages (as collapse_to_wide's scratch, common/bvh_wide.cpp): a task fills about a
+    // third of its region, and huge pages would make the filled part resident in steps of 2 MiB.
+    const std::unique_ptr<BvhNode[]> scratch(new BvhNode[2 * size_t(root.size())]);
     parallel_for(tasks_.size(), threads_, 1, [&](size_t first, size_t last) {
       for (size_t k = first; k < last; ++k) {
         Task& t = tasks_[by_size[k]];
-        t.nodes = Slab<BvhNode>{scratch.data() + 2 * size_t(t.range.begin)};
+        t.nodes = Slab<BvhNode>{scratch.get() + 2 * size_t(t.range.begin)};
         t.depth = build(t.range, t.level, t.nodes);
       }
     });

@@ -5,6 +5,8 @@
 #include "common/bvh.hpp"
 #include "common/bvh_parallel.hpp"
 
+#include <memory>
+
 namespace ris {
 namespace {
 
@@ -126,11 +128,14 @@ BigVector<BvhWideNode<W>> collapse_tree(const std::span<const BvhNode> binary, i
   collapse<W>(binary, Kid{0, static_cast<uint32_t>(binary.size())}, 0, out, &tasks, &patches);
   size_t bound = 0;
   for (Task<W>& t : tasks) t.region = bound, bound += max_nodes(t.root);
-  BigVector<Node> scratch(bound);
+  // In ordinary pages, not BigVector's huge ones: a task fills about a fifth of its region's bound,
+  // and huge pages would make each region's filled part resident in steps of 2 MiB (measured on a
+  // 1M-triangle mesh: 22 MiB of the World's peak). new Node[] leaves the memory untouched.
+  const std::unique_ptr<Node[]> scratch(new Node[bound]);
   parallel_for(tasks.size(), bvh_thread_count(threads), 1, [&](size_t first, size_t last) {
     for (size_t k = first; k < last; ++k) {
       Task<W>& t = tasks[k];
-      t.nodes = Slab<Node>{scratch.data() + t.region};
+      t.nodes = Slab<Node>{scratch.get() + t.region};
       t.nodes.emplace_back();
       collapse<W>(binary, t.root, 0, t.nodes, nullptr, nullptr);
     }

@@ -247,12 +247,12 @@ World::World(const Scene& scene, int threads) : scene_(&scene) {
     add(p, [&](Compiled& c) { c.add_plane(p.geom, ref); });
   }
 
-  bvh_ = Bvh(all.geometry, threads);
-  all.geometry = SceneGeometry{};  // the Bvh keeps its own copy
+  bvh_ = Bvh(std::move(all.geometry), threads);  // it releases the triangles once in its leaves
+  all.geometry = SceneGeometry{};
   std::vector<Compiled::Origin> origins = all.origins();
   all = Compiled{};
   separate_shadow_ = any_no_shadow;
-  if (separate_shadow_) shadow_bvh_ = Bvh(casting.geometry, threads);
+  if (separate_shadow_) shadow_bvh_ = Bvh(std::move(casting.geometry), threads);
   casting = Compiled{};
   for (const auto& [index, p] : moving) {
     // A plane with a static has_xform (only from scenes built in code) is a motion constant in

@@ -310,6 +310,35 @@ TEST_CASE("bvh equals brute force on random triangle scenes", "[unit]") {
   }
 }
 
+TEST_CASE("a bvh built from a consumed geometry gives the same hits and releases its triangles",
+          "[unit]") {
+  Pcg32 rng(11, 12);
+  SceneGeometry g;
+  g.triangles = random_triangles(rng, 2000, Vec3(-2), Vec3(2), 0.3f);
+  g.shapes.push_back(ShapePrimitive{});
+  g.shapes.back().shape = Sphere{Vec3(0.5f), 0.7f};
+  const std::vector<Ray> rays = random_rays(rng, 3000, Vec3(-3), Vec3(3));
+  for (BvhLayout layout : {BvhLayout::Binary, BvhLayout::Wide4, BvhLayout::Wide8}) {
+    const Bvh kept(g, 2, layout);
+    SceneGeometry consumed = g;
+    const Bvh built(std::move(consumed), 2, layout);
+    CHECK(consumed.triangles.empty());
+    CHECK(consumed.triangles.capacity() == 0);
+    CHECK(built.triangle_count() == kept.triangle_count());
+    int hits = 0, differ = 0;
+    for (const Ray& r : rays) {
+      Hit a, b;
+      const bool ha = kept.intersect(r, a), hb = built.intersect(r, b);
+      hits += ha;
+      differ += ha != hb || (ha && (a.t != b.t || a.prim != b.prim || a.p != b.p)) ||
+                kept.occluded(r) != built.occluded(r);
+    }
+    INFO(bvh_layout_name(layout) << ": " << hits << " hits");
+    CHECK(hits > 300);
+    CHECK(differ == 0);
+  }
+}
+
 TEST_CASE("bvh equals brute force with shapes and planes mixed in", "[unit]") {
   Pcg32 rng(3, 4);
   SceneGeometry g;
