@@ -23,7 +23,6 @@
 #include "common/bvh_parallel.hpp"
 
 #include <algorithm>
-#include <memory>
 #include <numeric>
 
 namespace ris {
@@ -58,7 +57,11 @@ class Builder {
       : refs_(refs), threads_(threads), group_(group) {}
 
   // The whole tree: the top levels here (with binning on all threads), the subtrees below as tasks.
-  int build_tree(const Range& root, BigVector<BvhNode>& nodes) {
+  // built() runs between the parallel build and the stitch, when the references are in leaf order
+  // and no longer needed (build_from takes the order and releases them there: the arrays alive at
+  // once stay fewer).
+  template <typename Built>
+  int build_tree(const Range& root, BigVector<BvhNode>& nodes, Built&& built) {
     // A few tasks per thread, so that the largest-first order can even out their sizes.
     task_size_ = threads_ == 1 ? root.size() : std::max(kMinTask, root.size() / (4 * uint32_t(threads_)));
     const int top_root = build_top(root, 0);
@@ -68,16 +71,15 @@ class Builder {
                      [&](size_t a, size_t b) { return tasks_[a].range.size() > tasks_[b].range.size(); });
     // A binary tree of n leaves has 2n - 1 nodes: the task over primitives [begin, end) fills
     // the region [2 begin, 2 end) of one scratch array (the tasks' ranges are disjoint).
-    // In ordinary pages (as collapse_to_wide's scratch, common/bvh_wide.cpp): a task fills about a
-    // third of its region, and huge pages would make the filled part resident in steps of 2 MiB.
-    const std::unique_ptr<BvhNode[]> scratch(new BvhNode[2 * size_t(root.size())]);
+    BigVector<BvhNode> scratch(2 * size_t(root.size()));
     parallel_for(tasks_.size(), threads_, 1, [&](size_t first, size_t last) {
       for (size_t k = first; k < last; ++k) {
         Task& t = tasks_[by_size[k]];
-        t.nodes = Slab<BvhNode>{scratch.get() + 2 * size_t(t.range.begin)};
+        t.nodes = Slab<BvhNode>{scratch.data() + 2 * size_t(t.range.begin)};
         t.depth = build(t.range, t.level, t.nodes);
       }
     });
+    built();
     // Stitch: the top nodes depth first, each task's array where its subtree goes.
     size_t total = top_.size();
     for (const Task& t : tasks_) total += t.nodes.size() - 1;  // a task replaces its top node
@@ -358,11 +360,17 @@ BvhTree build_from(size_t count, BoxOf box_of, int threads, int leaf_group) {
   for (size_t c = 0; c < chunks; ++c) root_box.extend(box[c]), root_cbox.extend(cbox[c]);
 
   Builder builder(refs, threads, group);
-  tree.depth = builder.build_tree(Range{0, first[chunks], root_box.aabb(), root_cbox.aabb()}, tree.nodes);
-  tree.order.resize(refs.size());
-  parallel_for(refs.size(), threads, kChunk, [&](size_t i0, size_t i1) {
-    for (size_t i = i0; i < i1; ++i) tree.order[i] = refs[i].id;
-  });
+  // The leaf order, then the references released before the nodes are stitched into one array (on
+  // a 1M-triangle mesh the World's peak was there: bench_load, 7 bytes per triangle lower).
+  auto take_order = [&] {
+    tree.order.resize(refs.size());
+    parallel_for(refs.size(), threads, kChunk, [&](size_t i0, size_t i1) {
+      for (size_t i = i0; i < i1; ++i) tree.order[i] = refs[i].id;
+    });
+    refs = BigVector<PrimRef>();
+  };
+  tree.depth = builder.build_tree(Range{0, first[chunks], root_box.aabb(), root_cbox.aabb()},
+                                  tree.nodes, take_order);
   return tree;
 }
 

@@ -45,11 +45,15 @@ struct Compiled {
     geometry.planes.push_back(p);
     plane_origins.push_back({ref});
   }
-  std::vector<Origin> origins() const {
-    std::vector<Origin> all = tri_origins;
-    all.insert(all.end(), shape_origins.begin(), shape_origins.end());
-    all.insert(all.end(), plane_origins.begin(), plane_origins.end());
-    return all;
+  size_t origin_count() const {
+    return tri_origins.size() + shape_origins.size() + plane_origins.size();
+  }
+  // f(origin) over all of them in id order (not concatenated: the triangles' list is as long as a
+  // mesh, and a copy of it would add to the World's peak memory).
+  template <typename F>
+  void for_each_origin(F&& f) const {
+    for (const std::vector<Origin>* list : {&tri_origins, &shape_origins, &plane_origins})
+      for (const Origin& o : *list) f(o);
   }
 };
 
@@ -249,8 +253,6 @@ World::World(const Scene& scene, int threads) : scene_(&scene) {
 
   bvh_ = Bvh(std::move(all.geometry), threads);  // it releases the triangles once in its leaves
   all.geometry = SceneGeometry{};
-  std::vector<Compiled::Origin> origins = all.origins();
-  all = Compiled{};
   separate_shadow_ = any_no_shadow;
   if (separate_shadow_) shadow_bvh_ = Bvh(std::move(casting.geometry), threads);
   casting = Compiled{};
@@ -258,8 +260,8 @@ World::World(const Scene& scene, int threads) : scene_(&scene) {
     // A plane with a static has_xform (only from scenes built in code) is a motion constant in
     // time.
     moving_planes_.push_back(
-        {p.geom, p.motion, static_cast<uint32_t>(origins.size()), !p.no_shadow});
-    origins.push_back({{ShapeRef::Kind::Plane, index}});
+        {p.geom, p.motion, static_cast<uint32_t>(all.origin_count()), !p.no_shadow});
+    all.plane_origins.push_back({{ShapeRef::Kind::Plane, index}});  // ids after the static planes
   }
 
   std::array<std::vector<int>, kKinds> emitter_index;  // per ShapeRef::Kind, per shape
@@ -277,8 +279,8 @@ World::World(const Scene& scene, int threads) : scene_(&scene) {
     emitter_index[k][r.index] = static_cast<int>(e);
   }
   // Everything a hit needs of its primitive, gathered once (World::intersect reads one record).
-  prims_.reserve(origins.size());
-  for (const Compiled::Origin& o : origins) {
+  prims_.reserve(all.origin_count());
+  all.for_each_origin([&](const Compiled::Origin& o) {
     const ShapeBase& b = shape_base(scene, o.ref);
     PrimInfo info;
     info.shape = o.ref;
@@ -289,7 +291,8 @@ World::World(const Scene& scene, int threads) : scene_(&scene) {
     info.no_shadow = b.no_shadow;
     info.smooth = o.ref.kind == ShapeRef::Kind::Triangle && smooth[o.ref.index];
     prims_.push_back(info);
-  }
+  });
+  all = Compiled{};
 
   auto warn = [&](int n, const std::string& what) {
     if (n > 0) warnings_.push_back("world: warning: " + std::to_string(n) + " " + what);
