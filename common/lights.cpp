@@ -15,6 +15,7 @@ const char* kind_name(ShapeRef::Kind k) {
     case ShapeRef::Kind::Box: return "box";
     case ShapeRef::Kind::Disc: return "disc";
     case ShapeRef::Kind::Polygon: return "polygon";
+    case ShapeRef::Kind::Cone: return "cone";
     case ShapeRef::Kind::Plane: return "plane";
   }
   return "shape";
@@ -33,6 +34,7 @@ const ShapeBase& base_of(const Scene& scene, const ShapeRef& ref) {
     case ShapeRef::Kind::Box: return scene.boxes.at(i);
     case ShapeRef::Kind::Disc: return scene.discs.at(i);
     case ShapeRef::Kind::Polygon: return scene.polygons.at(i);
+    case ShapeRef::Kind::Cone: return scene.cones.at(i);
     case ShapeRef::Kind::Plane: return scene.planes.at(i);
   }
   throw std::invalid_argument("unknown emitter kind");
@@ -189,6 +191,7 @@ Lights::Lights(const Scene& scene, LightSamplingMode mode, LightSelection select
         l.n = l.polygon.normal();
         l.area = l.polygon.area();
         break;
+      case ShapeRef::Kind::Cone: unsupported(ref, "a cone or cylinder does not emit");
       case ShapeRef::Kind::Plane: break;
     }
     size_t before = lights_.size();

@@ -256,3 +256,40 @@ TEST_CASE("the standard include files are read as they ship", "[unit]") {
   CHECK(glm::length(vec_of("vtransform(x, transform { rotate z * 90 })", "#include \"transforms.inc\"") -
                     Vec3(0, 1, 0)) < 1e-6f);
 }
+
+namespace {
+bool warned(const Scene& s, const std::string& words) {
+  for (const std::string& w : s.warnings)
+    if (w.find(words) != std::string::npos) return true;
+  return false;
+}
+}  // namespace
+
+TEST_CASE("#write takes its items with or without commas and writes nothing", "[unit]") {
+  Scene s = load_scene_from_string(
+      "#fopen F \"never_written.txt\" write\n#write (F, \"a\", 1, <1, 2, 3>)\n#write (F \"b\" 2 \"\\n\")\n"
+      "#fclose F\nsphere { 0, 1 }",
+      "w.pov");
+  CHECK(s.spheres.size() == 1);
+  CHECK(warned(s, "not written"));
+  CHECK_FALSE(std::filesystem::exists("never_written.txt"));
+  check_error("#fopen F \"x.txt\" write #write (F, \"a\"", "unterminated #write", 1, 24);
+}
+
+TEST_CASE("a deprecated identifier is declared and warns where it is used", "[unit]") {
+  const std::string decl = "#declare deprecated once \"use R2\" R = 2;\n#declare deprecated \"old\" P = pigment { rgb 1 }\n";
+  CHECK(float_of("R", decl) == 2.0f);
+  Scene s = load_scene_from_string(decl + "sphere { 0, R pigment { P } }", "d.pov");
+  REQUIRE(s.spheres.size() == 1);
+  CHECK(warned(s, "d.pov:3:25: warning: 'P': old"));
+  Scene unused = load_scene_from_string(decl + "sphere { 0, 1 }", "d.pov");
+  CHECK_FALSE(warned(unused, "'P': old"));
+  // `deprecated` alone is an identifier like any other.
+  CHECK(float_of("deprecated", "#declare deprecated = 3;") == 3.0f);
+}
+
+TEST_CASE("a directive right after an array's size runs after the array is declared", "[unit]") {
+  // No ';' follows `array[N]`: the #while after it already assigns its elements.
+  CHECK(float_of("A[1]", "#declare A = array[2]\n#declare H = 0;\n#while (H < 2) #declare A[H] = 10 + H; #declare H = H + 1; #end") ==
+        11.0f);
+}

@@ -36,14 +36,20 @@ TEST_CASE("every number must be finite", "[unit]") {
 TEST_CASE("unknown keywords and unsupported constructs are named", "[unit]") {
   check_error("foo { }", "undeclared identifier 'foo'", 1, 1);
   check_error("\n  difference { box { 0, 1 } sphere { 0, 1 } }", "CSG difference", 2, 3);
-  check_error("cylinder { 0, y, 1 }", "cylinder", 1, 1);
+  check_error("torus { 1, 0.2 }", "torus", 1, 1);
+  check_error("cylinder { 0, 0, 1 }", "the same point", 1, 1);
+  check_error("cylinder { 0, y, 0 }", "radius must be positive", 1, 18);
+  check_error("cone { 0, 0, y, 0 }", "positive radius at one end", 1, 1);
+  check_error("cone { 0, -1, y, 0 }", "must not be negative", 1, 11);
+  check_error("cylinder { 0, y, 1 pigment { rgb 1 } finish { emission 1 } }", "emitting cylinder", 1, 1);
   check_error("#if (1) sphere { 0, 1 }", "#if has no #end before the end of the file", 1, 1);
   check_error("#macro M() sphere { 0, 1 }", "#macro has no #end before the end of the file", 1, 1);
   check_error("sphere { 0, 1 pigment { agate } }", "pigment pattern 'agate'", 1, 25);
   check_error("sphere { 0, 1 finish { irid { 0.3 } } }", "irid", 1, 24);
   check_error("camera { fisheye }", "fisheye", 1, 10);
   check_error("sphere { 0, 1 frobnicate }", "expected an object modifier", 1, 15);
-  check_error("sky_sphere { pigment { checker } }", "sky_sphere pigment pattern", 1, 14);
+  check_error("sky_sphere { pigment { agate } }", "pigment pattern 'agate'", 1, 24);
+  check_error("sky_sphere { pigment { checker } translate clock * x }", "sky would move", 1, 1);
   check_error("RectLight(0, x, z, 1)", "#include \"ris.inc\"", 1, 1);
   check_error("#include \"no_such_file.inc\"", "not found", 1, 10);
   check_error("global_settings { max_trace_level 1.5 }", "whole number", 1, 35);

@@ -166,3 +166,47 @@ TEST_CASE("patterns ris does not evaluate may be declared and are an error where
                           "keys must not decrease", 1, 45);
   test::check_scene_error("plane { y, 0 pigment { checker rgb 1 rgb 0 } translate x * clock }", "moving object", 1, 1);
 }
+
+TEST_CASE("a sky_sphere pattern is the environment's radiance by direction", "[unit]") {
+  // gradient y with the map 0 -> black, 1 -> rgb <1, 0.5, 0.25>: frac(d.y) of it; a direction
+  // below the horizon (d.y < 0) wraps around to 1 + d.y, as POV-Ray's gradient does.
+  const std::string sky = "sky_sphere { pigment { gradient y color_map { [0 rgb 0] [1 rgb <1, 0.5, 0.25>] } } }";
+  Scene s = load_scene_from_string(sky + " sphere { 0, 1 }", "sky.pov");
+  REQUIRE(s.environment_texture >= 0);
+  CHECK(s.effects.environment);
+  for (float e : {0.1f, 0.5f, 0.9f}) {
+    const Vec3 d = glm::normalize(Vec3(std::sqrt(1.0f - e * e), e, 0.0f));
+    const Rgb L = s.environment_radiance(d);
+    CHECK(L.r == Approx(d.y).epsilon(1e-5));
+    CHECK(L.g == Approx(0.5f * d.y).epsilon(1e-5));
+    CHECK(s.environment_radiance(Vec3(d.x, -d.y, 0.0f)).r == Approx(1.0f - d.y).epsilon(1e-5));
+  }
+  // Turned by the sky's rotate: the gradient runs along x instead.
+  Scene turned = load_scene_from_string(
+      "sky_sphere { pigment { gradient y color_map { [0 rgb 0] [1 rgb 1] } } rotate -90 * z } sphere { 0, 1 }", "sky.pov");
+  CHECK(turned.environment_radiance(Vec3(0.0f, 1.0f, 0.0f)).r == Approx(0.0f).margin(1e-5));
+  CHECK(turned.environment_radiance(glm::normalize(Vec3(0.5f, 1.0f, 0.0f))).r ==
+        Approx(glm::normalize(Vec3(0.5f, 1.0f, 0.0f)).x).epsilon(1e-4));
+  // Declared and placed by name; a constant sky is a constant.
+  Scene declared = load_scene_from_string("#declare S = " + sky + " sky_sphere { S } sphere { 0, 1 }", "sky.pov");
+  CHECK(declared.environment_radiance(Vec3(0.0f, 0.5f, std::sqrt(0.75f))).r == Approx(0.5f).epsilon(1e-5));
+  Scene flat = load_scene_from_string("sky_sphere { pigment { rgb <0.2, 0.3, 0.4> } } sphere { 0, 1 }", "sky.pov");
+  CHECK(flat.environment_texture == -1);
+  CHECK(flat.environment_radiance(Vec3(0.0f, -1.0f, 0.0f)).b == Approx(0.4f));
+}
+
+TEST_CASE("fog and text objects are left out with one warning each", "[unit]") {
+  Scene s = load_scene_from_string(
+      "#declare F = fog { distance 10 color rgb 1 }\nfog { F }\nfog { distance 3 color rgb 0.5 }\n"
+      "text { ttf \"timrom.ttf\" \"ris\" 1, 0 translate x }\nunion { sphere { 0, 1 } text { ttf \"a.ttf\" \"b\" 1, 0 } }",
+      "fog.pov");
+  CHECK(s.spheres.size() == 1);
+  CHECK(s.triangles.empty());
+  int fog = 0, text = 0;
+  for (const std::string& w : s.warnings) {
+    fog += w.find("fog is left out") != std::string::npos;
+    text += w.find("text objects are left out") != std::string::npos;
+  }
+  CHECK(fog == 1);
+  CHECK(text == 1);
+}

@@ -46,6 +46,8 @@ bool shape_hit(const Scene& s, ShapeRef ref, const Ray& ray, Hit* hit) {
       return placed(s.discs[ref.index].geom, s.discs[ref.index]);
     case ShapeRef::Kind::Polygon:
       return placed(s.polygons[ref.index].geom, s.polygons[ref.index]);
+    case ShapeRef::Kind::Cone:
+      return placed(s.cones[ref.index].geom, s.cones[ref.index]);
     case ShapeRef::Kind::Plane:
       break;
   }
@@ -69,6 +71,7 @@ std::vector<ShapeRef> all_shapes(const Scene& s) {
   add(ShapeRef::Kind::Box, s.boxes.size());
   add(ShapeRef::Kind::Disc, s.discs.size());
   add(ShapeRef::Kind::Polygon, s.polygons.size());
+  add(ShapeRef::Kind::Cone, s.cones.size());
   add(ShapeRef::Kind::Plane, s.planes.size());
   return refs;
 }

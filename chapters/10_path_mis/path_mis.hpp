@@ -109,7 +109,7 @@ struct PathMis {
         // The environment (background / sky_sphere, black by default) is no light that
         // next-event estimation samples: BSDF sampling is the only strategy that finds it, so
         // its MIS weight is 1.
-        L += beta * world.scene().environment;
+        L += beta * world.scene().environment_radiance(glm::normalize(ray.dir));
         break;
       }
       const Vec3 wo = -glm::normalize(ray.dir);

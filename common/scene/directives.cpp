@@ -399,7 +399,9 @@ void Parser::directive_file(const Token& d) {
   }
   expect_punct("(", "after #write");
   take_raw();  // the file identifier
-  while (accept_punct(",")) {
+  // POV-Ray reads the items up to ')' with or without the commas between them.
+  for (accept_punct(","); !peek().is_punct(")"); accept_punct(",")) {
+    if (peek().kind == Token::Kind::End) fail(d.pos, "unterminated #write: missing ')'");
     if (at_string_start()) parse_string("#write");
     else parse_expr();
   }

@@ -59,6 +59,10 @@ class Flattener {
   // geometry included, moving shapes at shutter time 0), in the coordinates the chains place them
   // in: what rebase_origin decides from.
   const DBox& content() const { return content_; }
+  // A pigment (a tree of patterns) to Scene::textures, leaves scaled by diffuse; to_pattern maps the
+  // point it is evaluated at into the pigment's space. Returns the root's index.
+  int compile_texture(const sdl::Pigment& pig, double diffuse, const sdl::DMat4& to_pattern,
+                      const sdl::SourcePos& at);
 
  private:
   void place(const sdl::NodePtr& n, Chain chain, const sdl::Texture* inherited,
@@ -70,8 +74,6 @@ class Flattener {
   // A pigment pattern becomes an albedo texture placed by the chain (the object's space at clock 0).
   int material_of(const sdl::Texture* tex, const sdl::Interior* in, const sdl::Node* n = nullptr,
                   const Chain* chain = nullptr);
-  int compile_texture(const sdl::Pigment& pig, double diffuse, const sdl::DMat4& to_pattern,
-                      const sdl::SourcePos& at);
   int intern(const Material& m);
 
   // Evaluates a leaf's placement at every probe time: static when all are exactly equal.

@@ -107,6 +107,35 @@ void Flattener::shape(const Node& n, const Chain& chain, int material, bool no_s
       s_.discs.push_back(d);
       return;
     }
+    case Node::Kind::Cone: {
+      if (s_.materials[material].is_emitter())
+        throw SceneError(n.pos, "an emitting " + n.keyword + " is outside the ris subset (no light sampling for it)");
+      DMat4 m;
+      SceneCone c;
+      static_cast<ShapeBase&>(c) = base;
+      double scale;
+      c.geom.open = n.open;
+      const bool moving = moves(chain, identity, m);
+      const double r = std::max(n.a, n.b);
+      record(m, glm::min(n.points[0], n.points[1]) - DVec3(r), glm::max(n.points[0], n.points[1]) + DVec3(r));
+      DVec3 base_point = n.points[0], cap_point = n.points[1];
+      double radius_scale = 1.0;
+      if (moving) {
+        c.motion = chain_motion(chain);
+      } else if (similarity(m, scale)) {
+        base_point = point(m, base_point);
+        cap_point = point(m, cap_point);
+        radius_scale = scale;
+      } else {
+        c.set_xform(xform_of(m));
+      }
+      c.geom.base = f3(base_point);
+      c.geom.cap = f3(cap_point);
+      c.geom.base_radius = narrow(n.a * radius_scale, "the base radius");
+      c.geom.cap_radius = narrow(n.b * radius_scale, "the cap radius");
+      s_.cones.push_back(c);
+      return;
+    }
     case Node::Kind::Polygon: polygon(n, chain, base); return;
     default: triangles(n, chain, base); return;
   }

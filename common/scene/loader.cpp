@@ -34,8 +34,9 @@ Scene flatten_scene(const ParsedScene& p, const LoadOptions& o, const DVec3& ori
   s.image_height = o.image_height;
   s.max_trace_level = p.max_trace_level;
   if (p.environment) {
-    s.environment = sdl::narrow3(p.environment->x, p.environment->y, p.environment->z, "the environment radiance");
-    s.environment_pos = p.environment_pos;
+    const Color5& c = p.environment->color;
+    s.environment = sdl::narrow3(c[0], c[1], c[2], "the environment radiance");
+    s.environment_pos = p.environment->pos;
   }
   s.adc_bailout = static_cast<float>(p.adc_bailout);  // parsed within float's range
   s.warnings = p.warnings;
@@ -49,6 +50,12 @@ Scene flatten_scene(const ParsedScene& p, const LoadOptions& o, const DVec3& ori
     root.push_back(shift);
   }
   for (const auto& n : p.objects) f.node(n, root, nullptr, nullptr, nullptr, false);
+  if (p.environment && p.environment->pigment) {
+    const Sky& sky = *p.environment;
+    if (uses_clock(sky.transforms))
+      throw SceneError(sky.pos, "a sky_sphere transform through clock is outside the ris subset (the sky would move)");
+    s.environment_texture = f.compile_texture(*sky.pigment, 1.0, glm::inverse(compose(sky.transforms, 0.0)), sky.pos);
+  }
   if (content) *content = f.content();
   if (p.camera) {
     CameraSpec spec = *p.camera;

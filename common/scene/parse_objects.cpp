@@ -28,10 +28,7 @@ const char* unsupported_object(const std::string& w) {
       {"difference", "CSG difference is outside the ris subset (only union)"},
       {"intersection", "CSG intersection is outside the ris subset (only union)"},
       {"merge", "CSG merge is outside the ris subset (only union)"},
-      {"cylinder", "the cylinder object is outside the ris subset"},
-      {"cone", "the cone object is outside the ris subset"},
       {"torus", "the torus object is outside the ris subset"},
-      {"text", "the text object is outside the ris subset"},
       {"isosurface", "isosurfaces are outside the ris subset"},
       {"parametric", "parametric surfaces are outside the ris subset"},
       {"blob", "blobs are outside the ris subset"},
@@ -72,6 +69,19 @@ NodePtr Parser::parse_unsupported_object(const Token& kw, const char* why) {
   n->unsupported = why;
   n->unsupported_pos = kw.pos;
   skip_block(kw.pos);
+  return n;
+}
+
+// text { ttf "font.ttf" "string" ... }: ris reads no TrueType fonts. The object is read to its closing
+// brace and left out (an empty union), with one warning: text in the example scenes labels a
+// picture, and the rest of the scene renders as written.
+NodePtr Parser::parse_skipped_text(const Token& kw) {
+  auto n = std::make_shared<Node>();
+  n->kind = Node::Kind::Union;
+  n->keyword = kw.text;
+  n->pos = kw.pos;
+  skip_block(kw.pos);
+  warn_once("text", kw.pos, "text objects are left out: ris reads no TrueType fonts");
   return n;
 }
 
@@ -171,7 +181,10 @@ bool Parser::parse_modifier(Node& n) {
   const Token& t = peek();
   if (t.kind != Token::Kind::Ident) return false;
   const std::string w = t.text;
-  if (w == "texture") {
+  if (w == "open" && n.kind == Node::Kind::Cone) {
+    take();
+    n.open = true;
+  } else if (w == "texture") {
     Token k = take();
     // POV-Ray layers a second texture over the first (layered textures, outside the subset): we
     // keep only the last one and say so.
@@ -364,6 +377,7 @@ NodePtr Parser::parse_object() {
   Depth guard(*this, kw.pos);
   const std::string& w = kw.text;
   if (const char* why = unsupported_object(w)) return parse_unsupported_object(kw, why);
+  if (w == "text") return parse_skipped_text(kw);
   count(kw.text);
   if (w == "RectLight" || w == "SphereLight" || w == "PointLight") return parse_ris_light(kw);
   if (w == "light_source") return parse_light_source(kw);
@@ -399,6 +413,27 @@ NodePtr Parser::parse_object() {
     comma();
     n->a = parse_float("the disc radius");
     if (accept_punct(",")) n->b = parse_non_negative("the disc hole radius");
+  } else if (w == "cylinder" || w == "cone") {
+    // cylinder { base, cap, radius } and cone { base, base_radius, cap, cap_radius }
+    n->kind = Node::Kind::Cone;
+    const bool cone = w == "cone";
+    n->points.push_back(parse_vec3("the base point"));
+    comma();
+    if (cone) {
+      n->a = parse_non_negative("the base radius");
+      comma();
+    }
+    n->points.push_back(parse_vec3("the cap point"));
+    comma();
+    if (cone) {
+      n->b = parse_non_negative("the cap radius");
+    } else {
+      const SourcePos at = peek().pos;
+      n->a = n->b = parse_float("the cylinder radius");
+      if (!(n->a > 0.0)) fail(at, "the cylinder radius must be positive");
+    }
+    if (!(std::max(n->a, n->b) > 0.0)) fail(kw.pos, "a cone needs a positive radius at one end at least");
+    if (n->points[0] == n->points[1]) fail(kw.pos, "the base and cap points of a " + w + " are the same point");
   } else if (w == "triangle" || w == "smooth_triangle") {
     bool smooth = w == "smooth_triangle";
     n->kind = smooth ? Node::Kind::SmoothTriangle : Node::Kind::Triangle;

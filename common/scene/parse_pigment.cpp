@@ -106,6 +106,15 @@ std::vector<std::pair<double, Pigment>> Parser::parse_color_map_body(bool pigmen
         p = parse_pigment_body();
       } else if (const Symbol* s = take_symbol_of(Symbol::Kind::Pigment)) {
         p = s->pigment;
+        // A declared pigment in a map entry may be moved there: [0.25 P scale 0.25 rotate z*5].
+        if (p.pattern) {
+          auto moved = std::make_shared<Pattern>(*p.pattern);
+          while (parse_transform(moved->transforms)) {}
+          p.pattern = moved;
+        } else {
+          Transforms of_solid;
+          while (parse_transform(of_solid)) {}
+        }
       } else {
         p = solid(parse_color_value("a pigment_map colour"));
       }

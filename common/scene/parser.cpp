@@ -17,7 +17,7 @@ namespace ris::sdl {
 namespace {
 const std::set<std::string>& object_keywords() {
   static const std::set<std::string> k = {"sphere", "box", "plane", "disc", "triangle", "smooth_triangle",
-                                          "polygon", "mesh", "mesh2", "union", "object", "light_source"};
+                                          "polygon", "mesh", "mesh2", "union", "object", "light_source", "text", "cylinder", "cone"};
   return k;
 }
 
@@ -255,6 +255,14 @@ void Parser::push_frame(Frame f, const SourcePos& pos) {
 void Parser::parse_declare(const Token& d) {
   const bool local = d.text == "local";
   Token name = take_raw();
+  // POV-Ray 3.7: #declare deprecated [once] "message" X = ... marks X, its uses get the message.
+  std::string deprecated;
+  if (name.is_ident("deprecated") && !peek_raw().is_punct("=")) {
+    if (peek_raw().is_ident("once")) take_raw();
+    deprecated = parse_string("the deprecation message");
+    if (deprecated.empty()) deprecated = "deprecated";
+    name = take_raw();
+  }
   if (name.kind != Token::Kind::Ident) fail(name.pos, "expected an identifier to declare, found " + describe(name));
   SymbolPtr* slot = nullptr;
   if (peek_raw().is_punct("[")) {
@@ -268,6 +276,7 @@ void Parser::parse_declare(const Token& d) {
   if (peek_raw().is_punct(";")) take_raw();
   else if (s.kind == Symbol::Kind::Value || s.kind == Symbol::Kind::String)
     warn(peek_raw().pos, "missing ';' after the #declare of a float, vector, colour or string");
+  s.deprecated = std::move(deprecated);
   if (slot) *slot = std::make_shared<Symbol>(std::move(s));
   else declare(name.text, std::move(s), local, name.pos);
   checked_.reset();
@@ -318,6 +327,18 @@ Symbol Parser::parse_declare_rhs() {
       take();
       s.kind = Symbol::Kind::ColorMap;
       s.color_map = parse_color_map_body(w == "pigment_map");
+      return s;
+    }
+    if (w == "sky_sphere") {
+      s.kind = Symbol::Kind::Sky;
+      s.sky = std::make_shared<const Sky>(parse_sky_body(take()));
+      return s;
+    }
+    if (w == "fog") {
+      const Token kw = take();
+      skip_block(kw.pos);
+      s.kind = Symbol::Kind::Other;
+      s.text = "fog";
       return s;
     }
     if (w == "array") return parse_array_declare(take());
@@ -467,35 +488,80 @@ void Parser::skip_block(const SourcePos& pos) {
   }
 }
 
-// background { C } and sky_sphere { pigment { C } }: the radiance C of every direction no surface
-// is in (a constant environment emitter, DESIGN.md). A sky_sphere's pattern would vary it over the
-// sky: refused. The last one written holds, as in POV-Ray.
-void Parser::parse_environment(const Token& kw) {
-  expect_punct("{", kw.text == "background" ? "after background" : "after sky_sphere");
-  Color5 c{};
-  if (kw.text == "background") {
-    c = parse_color_value("the background colour");
-    expect_punct("}", "to close background");
-  } else {
-    for (;;) {
-      if (accept_punct("}")) break;
-      Transforms turned;  // a constant sky looks the same turned any way
-      if (parse_transform(turned)) continue;
-      const Token k = expect_ident("pigment in sky_sphere");
-      if (k.text == "emission") {
-        c = parse_color_value("sky_sphere emission");
-        continue;
-      }
-      if (k.text != "pigment") fail(k.pos, "sky_sphere item " + describe(k) + " is outside the ris subset (pigment)");
-      const Pigment p = parse_pigment_body();
-      if (!p.unsupported.empty()) fail(p.unsupported_pos, p.unsupported);
-      if (p.pattern) fail(k.pos, "a sky_sphere pigment pattern is outside the ris subset (only a constant sky)");
-      c = p.color;
+namespace {
+// The pigment with every colour's filter and transmit set to 0; `dropped` tells whether there were any.
+Pigment opaque(const Pigment& p, bool& dropped) {
+  Pigment out = p;
+  if (out.color[3] != 0.0 || out.color[4] != 0.0) dropped = true;
+  out.color[3] = out.color[4] = 0.0;
+  if (p.pattern) {
+    auto pat = std::make_shared<Pattern>(*p.pattern);
+    for (Pigment& e : pat->entries) e = opaque(e, dropped);
+    for (auto& e : pat->map) e.second = opaque(e.second, dropped);
+    out.pattern = pat;
+  }
+  return out;
+}
+}  // namespace
+
+// sky_sphere { [SKY] pigment { } ... transforms }: the pigment's colour, or its pattern evaluated by
+// direction (DESIGN.md). Filter and transmit mean nothing for radiance (they are dropped, with a
+// warning); of layered pigments (POV-Ray composites them by their transmit) only the first is kept.
+Sky Parser::parse_sky_body(const Token& kw) {
+  expect_punct("{", "after sky_sphere");
+  Sky sky;
+  if (const Symbol* s = take_symbol_of(Symbol::Kind::Sky)) sky = *s->sky;
+  sky.pos = kw.pos;
+  bool layered = false;
+  for (;;) {
+    if (accept_punct("}")) break;
+    if (parse_transform(sky.transforms)) continue;
+    const Token k = expect_ident("pigment in sky_sphere");
+    if (k.text == "emission") {
+      sky.color = parse_color_value("sky_sphere emission");
+      sky.pigment = nullptr;
+      continue;
+    }
+    if (k.text != "pigment") fail(k.pos, "sky_sphere item " + describe(k) + " is outside the ris subset (pigment)");
+    const Pigment p = parse_pigment_body();
+    if (layered) {
+      warn_once("layered sky", k.pos, "layered sky_sphere pigments: only the first is used");
+      continue;
+    }
+    if (!p.unsupported.empty()) fail(p.unsupported_pos, p.unsupported);
+    layered = true;
+    sky.color = p.color;
+    sky.pigment = nullptr;
+    if (p.pattern) {
+      bool dropped = false;
+      sky.pigment = std::make_shared<const Pigment>(opaque(p, dropped));
+      if (dropped) warn_once("sky transmit", k.pos, "sky_sphere: filter and transmit ignored (the environment is radiance)");
     }
   }
-  if (c[3] > 0.0 || c[4] > 0.0) warn(kw.pos, kw.text + ": filter and transmit ignored (the environment is radiance)");
-  out_.environment = DVec3(c[0], c[1], c[2]);
-  out_.environment_pos = kw.pos;
+  return sky;
+}
+
+// background { C } and sky_sphere { ... }: the radiance of every direction no surface is in (an
+// environment emitter, DESIGN.md). The last one written holds, as in POV-Ray. fog { } is read and
+// left out with one warning: ris renders surfaces in a vacuum.
+void Parser::parse_environment(const Token& kw) {
+  if (kw.text == "fog") {
+    skip_block(kw.pos);
+    warn_once("fog", kw.pos, "fog is left out: ris renders surfaces in a vacuum (no participating media)");
+    return;
+  }
+  Sky sky;
+  if (kw.text == "background") {
+    expect_punct("{", "after background");
+    sky.color = parse_color_value("the background colour");
+    sky.pos = kw.pos;
+    expect_punct("}", "to close background");
+  } else {
+    sky = parse_sky_body(kw);
+  }
+  if (sky.color[3] > 0.0 || sky.color[4] > 0.0)
+    warn(kw.pos, kw.text + ": filter and transmit ignored (the environment is radiance)");
+  out_.environment = std::move(sky);
   count(kw.text);
 }
 
@@ -540,7 +606,7 @@ void Parser::parse_statement() {
   } else if (t.is_ident("global_settings")) {
     take();
     parse_global_settings();
-  } else if (t.is_ident("background") || t.is_ident("sky_sphere")) {
+  } else if (t.is_ident("background") || t.is_ident("sky_sphere") || t.is_ident("fog")) {
     parse_environment(take());
   } else if (t.is_ident("default") || t.is_ident("declare") || t.is_ident("local")) {
     // POV-Ray still reads these without their '#' (and warns that they should have one).

@@ -59,7 +59,7 @@ struct FunctionDef {
 struct Symbol {
   enum class Kind {
     Value, String, Object, Texture, Pigment, ColorMap, Material, Finish, Interior, Camera, Transform,
-    Macro, Function, Array, Other  // Other: declared kinds ris reads but never uses (fog, media ...)
+    Macro, Function, Array, Sky, Other  // Other: declared kinds ris reads but never uses (fog, media ...)
   };
   Kind kind = Kind::Value;
   ExprPtr expr;  // Value: float, vector or colour (a 5-vector)
@@ -77,6 +77,8 @@ struct Symbol {
   std::shared_ptr<ArrayData> array;
   std::shared_ptr<const MacroDef> macro;
   std::shared_ptr<const FunctionDef> function;
+  std::shared_ptr<const Sky> sky;  // Sky: a declared sky_sphere
+  std::string deprecated;  // #declare deprecated [once] "message" X = ...: warned where X is used
 };
 
 // One open #if, #while, #for or #switch of a frame.
@@ -277,6 +279,7 @@ class Parser {
   bool at_object_start();
   NodePtr parse_object();
   NodePtr parse_unsupported_object(const Token& kw, const char* why);
+  NodePtr parse_skipped_text(const Token& kw);
   bool parse_modifier(Node& n);  // false if the next token is not an object modifier
   void parse_modifiers(Node& n);  // up to the closing '}' (not consumed)
   bool parse_transform(Transforms& ops);
@@ -300,7 +303,8 @@ class Parser {
   Symbol parse_declare_rhs();
   void include_file(const std::string& name, const SourcePos& pos);
   void parse_global_settings();
-  void parse_environment(const Token& kw);  // background, sky_sphere
+  void parse_environment(const Token& kw);  // background, sky_sphere, fog (skipped)
+  Sky parse_sky_body(const Token& kw);
   void skip_block(const SourcePos& pos);
   void push_frame(Frame f, const SourcePos& pos);
 

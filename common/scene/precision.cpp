@@ -46,6 +46,7 @@ void for_each_shape(const Scene& s, const std::function<void(const DBox&, bool)>
   visit(s.triangles);
   visit(s.boxes);
   visit(s.discs);
+  visit(s.cones);
   visit(s.polygons);
 }
 

@@ -110,6 +110,7 @@ Effects analyse_effects(const Scene& s) {
   any_motion(s.triangles);
   any_motion(s.boxes);
   any_motion(s.discs);
+  any_motion(s.cones);
   any_motion(s.polygons);
   any_motion(s.planes);
   e.environment = max_component(s.environment) > 0.0f;
@@ -127,9 +128,14 @@ Effects analyse_effects(const Scene& s) {
   scan_materials(s, s.triangles, e);
   scan_materials(s, s.boxes, e);
   scan_materials(s, s.discs, e);
+  scan_materials(s, s.cones, e);
   scan_materials(s, s.polygons, e);
   scan_materials(s, s.planes, e);
   return e;
+}
+
+Rgb Scene::environment_radiance(const Vec3& direction) const {
+  return environment_texture < 0 ? environment : albedo_at(textures, environment_texture, direction);
 }
 
 }  // namespace ris

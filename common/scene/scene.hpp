@@ -89,6 +89,10 @@ struct SceneBox : ShapeBase {  // axis-aligned in its own space
 struct SceneDisc : ShapeBase {
   Disc geom;
 };
+// POV-Ray cone and cylinder (common/shapes/cone.hpp), never an emitter.
+struct SceneCone : ShapeBase {
+  Cone geom;
+};
 // POV-Ray polygon: loops in one plane, filled by the even-odd rule (geom), and the loops as parsed.
 struct ScenePolygon : ShapeBase {
   Polygon geom;
@@ -154,7 +158,7 @@ struct ScenePointLight {
 
 // Which kind of shape, and which one: how a list of emitters points into the shape lists.
 struct ShapeRef {
-  enum class Kind { Sphere, Triangle, Box, Disc, Polygon, Plane };
+  enum class Kind { Sphere, Triangle, Box, Disc, Polygon, Cone, Plane };
   Kind kind = Kind::Sphere;
   int index = 0;
 };
@@ -184,6 +188,7 @@ struct Scene {
   std::vector<SceneBox> boxes;
   std::vector<SceneDisc> discs;
   std::vector<ScenePolygon> polygons;
+  std::vector<SceneCone> cones;
   std::vector<ScenePlane> planes;
   // Object to world at shutter time t in [0, 1], re-evaluating the SDL expressions with clock = t
   // (ris::Motion of common/shapes/primitive.hpp). It may throw SceneError if an expression fails
@@ -194,10 +199,15 @@ struct Scene {
   std::vector<SceneAreaLight> area_lights;
   std::vector<ScenePointLight> point_lights;
   std::vector<ShapeRef> emitters;  // every shape with an emitting material (area-light geometry included)
-  // The radiance of every direction in which no surface is (POV-Ray's background / sky_sphere): a
-  // constant environment emitter, found by rays that escape, never sampled as a light.
+  // The radiance of the directions in which no surface is (POV-Ray's background / sky_sphere): an
+  // environment emitter, found by rays that escape, never sampled as a light. `environment` is its
+  // radiance when constant, else the mean of its pattern; environment_texture (-1: constant) is the
+  // Scene::textures tree of a sky_sphere pattern, evaluated at the unit direction.
   Rgb environment{0.0f};
+  int environment_texture = -1;
   sdl::SourcePos environment_pos;  // where the scene set it
+  // The environment's radiance arriving along -direction (direction: unit, pointing to the sky).
+  Rgb environment_radiance(const Vec3& direction) const;
 
   // The SDL point that the model's (0, 0, 0) stands for: every position of the model is the SDL's
   // minus origin, taken in double before the narrowing to float (common/scene/precision.hpp). It is

@@ -120,7 +120,7 @@ using NodePtr = std::shared_ptr<const Node>;
 
 struct Node {
   enum class Kind {
-    Sphere, Box, Plane, Disc, Triangle, SmoothTriangle, Polygon, Mesh,  // shapes
+    Sphere, Box, Plane, Disc, Triangle, SmoothTriangle, Polygon, Mesh, Cone,  // shapes (Cone: cone, cylinder)
     Union, Reference, Light,                                             // structure
     RectLight, SphereLight, PointLight,                                  // ris.inc, native
     Unsupported  // an object outside the subset: it may be declared, never placed (unsupported says why)
@@ -133,7 +133,9 @@ struct Node {
   std::vector<DVec3> points;   // box corners; plane normal; disc centre, normal; triangle/polygon points;
                                // RectLight centre, edge1, edge2; SphereLight centre; PointLight position
   std::vector<DVec3> normals;  // smooth_triangle normals; mesh normals
-  double a = 0.0, b = 0.0;     // plane offset; disc radius, hole radius; SphereLight radius
+  double a = 0.0, b = 0.0;     // plane offset; disc radius, hole radius; SphereLight radius;
+                               // cone base and cap radius (points: base, cap)
+  bool open = false;           // cone, cylinder: without end discs
   Color5 color{};              // ris.inc light radiance / intensity
   std::vector<MeshFace> faces;
   std::vector<Texture> mesh_textures;
@@ -169,6 +171,16 @@ struct CameraSpec {
   SourcePos pos;
 };
 
+// sky_sphere { pigment { } transforms }: the radiance of the sky in direction d is the pigment at
+// the point d of the unit sphere, turned by the transforms (POV-Ray 3.4.4.1). A background or a
+// constant sky has no pigment pattern: `color` alone.
+struct Sky {
+  Color5 color{};                          // the constant colour, or the pattern's mean
+  std::shared_ptr<const Pigment> pigment;  // null: constant
+  Transforms transforms;
+  SourcePos pos;
+};
+
 struct ParsedScene {
   std::vector<NodePtr> objects;  // top-level objects and lights, in file order
   std::optional<CameraSpec> camera;
@@ -176,8 +188,7 @@ struct ParsedScene {
   double adc_bailout = 1.0 / 255.0;
   Finish default_finish;                  // #default { finish { } }, else POV-Ray's defaults
   std::optional<Pigment> default_pigment;  // #default pigment; POV-Ray's default is black
-  std::optional<DVec3> environment;        // background / sky_sphere: the radiance of the sky
-  SourcePos environment_pos;
+  std::optional<Sky> environment;          // background / sky_sphere: the radiance of the sky
   std::vector<std::string> warnings;
   std::vector<std::pair<std::string, int>> counts;  // keyword -> how many were written
 };

@@ -70,7 +70,8 @@ const Symbol* Parser::take_symbol_if(const std::function<bool(const Symbol&)>& w
   if (!s) return nullptr;
   if (s->kind != Symbol::Kind::Array || !peek2().is_punct("[")) {
     if (!wanted(*s)) return nullptr;
-    take();
+    const Token used = take();
+    if (!s->deprecated.empty()) warn_once("deprecated " + used.text, used.pos, "'" + used.text + "': " + s->deprecated);
     return s.get();
   }
   // An array element: read its subscripts, and put them back when it is not wanted here.
@@ -100,7 +101,8 @@ Symbol Parser::parse_array_declare(const Token& kw) {
   s.kind = Symbol::Kind::Array;
   s.array = std::make_shared<ArrayData>();
   long total = 1;
-  while (peek().is_punct("[")) {
+  // Raw: a directive right after `array[N]` (no ';' follows an array) runs after the declaration.
+  while (peek_raw().is_punct("[")) {
     take();
     long n = parse_count("an array size", 1, kMaxArrayItems);
     expect_punct("]", "after the array size");
@@ -110,7 +112,7 @@ Symbol Parser::parse_array_declare(const Token& kw) {
   }
   if (s.array->dims.empty()) fail(kw.pos, "expected [size] after array");
   s.array->items.resize(static_cast<size_t>(total));
-  if (peek().is_punct("{")) parse_array_init(*s.array, 0, 0, kw.pos);
+  if (peek_raw().is_punct("{")) parse_array_init(*s.array, 0, 0, kw.pos);
   return s;
 }
 

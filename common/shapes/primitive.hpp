@@ -16,6 +16,7 @@
 #include "common/math.hpp"
 #include "common/ray.hpp"
 #include "common/shapes/box.hpp"
+#include "common/shapes/cone.hpp"
 #include "common/shapes/disc.hpp"
 #include "common/shapes/hit.hpp"
 #include "common/shapes/polygon.hpp"
@@ -27,7 +28,7 @@
 
 namespace ris {
 
-using Shape = std::variant<Sphere, Disc, Box, Polygon, Triangle>;
+using Shape = std::variant<Sphere, Disc, Box, Polygon, Triangle, Cone>;
 // Object to world at a time in the shutter interval [0, 1] (supplied by the scene).
 using Motion = std::function<Mat4(float time)>;
 
