@@ -263,6 +263,29 @@ bool Bvh::trace_triangles(const Ray& ray, const RaySlabs& slabs, float& tmax, ui
 
 bool Bvh::intersect_primitive(uint32_t s, const Ray& ray, float tmax, Hit& hit) const {
   const ShapePrimitive& prim = shapes_[s];
+  if (!prim.clip) return intersect_placed(s, ray, tmax, hit);
+  // A CSG operand's surface (common/shapes/csg.hpp): a hit outside its region is passed, and the
+  // ray goes on from just beyond it (offset robustly, in the ray's direction) to the next hit. A
+  // convex leaf has two hits at most, a plane one.
+  Ray r = ray;
+  const double dd = glm::dot(DVec3(ray.dir), DVec3(ray.dir));
+  for (int k = 0; k < 3; ++k) {
+    const float t0 = static_cast<float>(glm::dot(DVec3(r.origin) - DVec3(ray.origin), DVec3(ray.dir)) / dd);
+    Hit h;
+    if (!intersect_placed(s, r, tmax - t0, h)) return false;
+    if (prim.clip->region.inside(DVec3(h.p))) {
+      hit = h;
+      hit.t = t0 + h.t;
+      if (prim.clip->flip) hit.ng = -hit.ng;
+      return hit.t < tmax;
+    }
+    r.origin = offset_ray_origin(h.p, h.p_error, h.ng, ray.dir);
+  }
+  return false;
+}
+
+bool Bvh::intersect_placed(uint32_t s, const Ray& ray, float tmax, Hit& hit) const {
+  const ShapePrimitive& prim = shapes_[s];
   if (in_world_space_[s]) {
     if (!intersect_shape(prim.shape, ray, tmax, hit)) return false;
     hit.time = ray.time;

@@ -140,6 +140,7 @@ class Bvh {
   template <bool kAnyHit>
   bool trace_shapes(const Ray& ray, const RaySlabs& slabs, float& tmax, Hit& hit) const;
   bool intersect_primitive(uint32_t shape, const Ray& ray, float tmax, Hit& hit) const;
+  bool intersect_placed(uint32_t shape, const Ray& ray, float tmax, Hit& hit) const;  // without the clip
 
   BvhLayout layout_ = BvhLayout::Wide4;  // the constructor sets it
   BigVector<BvhNode> tri_nodes_;    // Binary layout only

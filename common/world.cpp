@@ -125,6 +125,7 @@ World::World(const Scene& scene, int threads) : scene_(&scene) {
       p.motion = scene.motions[b.motion];
     else if (b.has_xform)
       p.to_world = b.placement().to_world;
+    p.clip = b.clip;
     return p;
   };
   auto add = [&](const ShapeBase& b, auto&& into) {
@@ -160,7 +161,7 @@ World::World(const Scene& scene, int threads) : scene_(&scene) {
       world = Triangle{place(g.p0), place(g.p1), place(g.p2)};
       if (world->normal() == Vec3(0.0f)) world.reset();
     }
-    if (world)
+    if (world && !t.clip)
       add(t, [&](Compiled& c) { c.add_triangle(*world, ref); });
     else
       add(t, [&](Compiled& c) { c.add_shape(primitive(g, t), ref); });
@@ -192,7 +193,7 @@ World::World(const Scene& scene, int threads) : scene_(&scene) {
   // the inset of its hit points from the edges (inset_placed_box).
   auto box_as_triangles = [&](const SceneBox& b, ShapeRef ref) {
     const Vec3 e = b.geom.hi - b.geom.lo;
-    if (b.motion >= 0 || !(e.x > 0.0f && e.y > 0.0f && e.z > 0.0f)) return false;
+    if (b.motion >= 0 || b.clip || !(e.x > 0.0f && e.y > 0.0f && e.z > 0.0f)) return false;
     const glm::dmat4 m = placement(b);
     const std::array<Triangle, 12> tris = box_triangles(b.geom, m);
     if (!all_proper(tris)) return false;
@@ -222,7 +223,7 @@ World::World(const Scene& scene, int threads) : scene_(&scene) {
       &bad.discs, stays_analytic);
   int no_polygon = 0;  // Polygon::from_points already refuses degenerate outlines
   auto polygon_as_triangles = [&](const ScenePolygon& p, ShapeRef ref) {
-    if (p.motion >= 0) return false;
+    if (p.motion >= 0 || p.clip) return false;
     const std::optional<std::vector<Triangle>> fan = polygon_fan(p);
     if (!fan) return false;
     for (const Triangle& t : *fan) add(p, [&](Compiled& c) { c.add_triangle(t, ref); });
@@ -245,6 +246,10 @@ World::World(const Scene& scene, int threads) : scene_(&scene) {
     ShapeRef ref{ShapeRef::Kind::Plane, static_cast<int>(i)};
     if (!good_direction(p.geom.n) || !std::isfinite(p.geom.distance)) {
       ++bad.planes;
+      continue;
+    }
+    if (p.clip) {  // a CSG operand: a primitive cut to its region's bounds
+      add(p, [&](Compiled& c) { c.add_shape(primitive(p.geom, p), ref); });
       continue;
     }
     if (p.motion >= 0 || p.has_xform) {

@@ -35,7 +35,7 @@ TEST_CASE("every number must be finite", "[unit]") {
 
 TEST_CASE("unknown keywords and unsupported constructs are named", "[unit]") {
   check_error("foo { }", "undeclared identifier 'foo'", 1, 1);
-  check_error("\n  difference { box { 0, 1 } sphere { 0, 1 } }", "CSG difference", 2, 3);
+  check_error("\n  difference { box { 0, 1 } mesh { triangle { 0, x, y } } }", "has no inside", 2, 29);
   check_error("torus { 1, 0.2 }", "torus", 1, 1);
   check_error("cylinder { 0, 0, 1 }", "the same point", 1, 1);
   check_error("cylinder { 0, y, 0 }", "radius must be positive", 1, 18);
@@ -180,7 +180,7 @@ TEST_CASE("ris_scene exits 2 on a bad scene and prints the error", "[unit]") {
   std::ifstream e(err);
   std::stringstream msg;
   msg << e.rdbuf();
-  CHECK(msg.str().find(bad.string() + ":2:1: error: CSG merge") != std::string::npos);
+  CHECK(msg.str().find(bad.string() + ":2:1: error: merge has no objects") != std::string::npos);
   CHECK(fs::file_size(out) == 0);
   // A bad command line names itself as an error, exit 2, nothing on stdout.
   for (const std::string args : {"--size 0x5 ", "--bogus ", "--include", ""}) {

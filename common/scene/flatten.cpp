@@ -69,7 +69,16 @@ void Flattener::place(const NodePtr& n, Chain chain, const Texture* inherited, c
   chain.push_back(n);
   no_shadow = no_shadow || n->no_shadow;
   const Interior* in = n->interior ? &*n->interior : interior;
+  struct Flip {  // inverse reverses the normals of everything below it
+    bool& flip;
+    const bool saved;
+    ~Flip() { flip = saved; }
+  } restore{flip_, flip_};
+  if (n->inverse) flip_ = !flip_;
   switch (n->kind) {
+    case Node::Kind::Intersection:
+    case Node::Kind::Difference:
+    case Node::Kind::Merge: csg(n, chain, n->texture ? &*n->texture : inherited, in, no_shadow); return;
     case Node::Kind::Union:
       for (const auto& c : n->children)
         node(c, chain, n->texture ? &*n->texture : inherited, nullptr, in, no_shadow);

@@ -4,12 +4,14 @@
 // walks the tree with one Flattener, whose work is split by what it makes, one file each:
 //   flatten.cpp            the walk, placement over the shutter (what moves), warnings
 //   flatten_materials.cpp  textures to interned materials
-//   flatten_shapes.cpp     sphere, box, plane, disc
+//   flatten_shapes.cpp     sphere, box, plane, disc, cone and cylinder
+//   flatten_csg.cpp        intersection, difference, merge: clipped leaves (common/shapes/csg.hpp)
 //   flatten_meshes.cpp     triangle, smooth_triangle, mesh, mesh2, polygon
 //   flatten_lights.cpp     POV light_source (and looks_like), ris.inc RectLight/SphereLight/PointLight
 #pragma once
 
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -101,6 +103,18 @@ class Flattener {
 
   // flatten_shapes.cpp
   void shape(const sdl::Node& n, const Chain& chain, int material, bool no_shadow);
+
+  // flatten_csg.cpp: intersection, difference and merge as clipped leaf surfaces
+  // (common/shapes/csg.hpp). While a CSG's operand is placed, clip_ holds the regions its leaves
+  // must lie in and flip_ whether their normals are reversed.
+  void csg(const sdl::NodePtr& n, const Chain& chain, const sdl::Texture* inherited, const sdl::Interior* interior,
+           bool no_shadow);
+  // The solid of an operand for inside tests, placed by chain + n at clock 0; nullopt for a light
+  // (no part of a solid); a SceneError for a shape without an inside.
+  std::optional<Solid> solid_of(const sdl::NodePtr& n, Chain chain) const;
+  std::shared_ptr<const Clip> current_clip() const;
+  std::vector<Solid> clip_;
+  bool flip_ = false;
   // Records the box [lo, hi] (object space) placed by m in content_.
   void record(const sdl::DMat4& m, const sdl::DVec3& lo, const sdl::DVec3& hi);
 

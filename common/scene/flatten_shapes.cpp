@@ -12,6 +12,10 @@ void Flattener::shape(const Node& n, const Chain& chain, int material, bool no_s
   base.material = material;
   base.no_shadow = no_shadow;
   base.looks_like_of = looks_like_of_;
+  base.clip = current_clip();
+  if (base.clip && s_.materials[material].is_emitter())
+    throw SceneError(n.pos, "an emitting operand of intersection, difference or merge is outside the ris subset "
+                            "(light sampling takes whole shapes)");
   auto identity = [](double) { return DMat4(1.0); };
   switch (n.kind) {
     case Node::Kind::Sphere: {
@@ -65,6 +69,13 @@ void Flattener::shape(const Node& n, const Chain& chain, int material, bool no_s
       return;
     }
     case Node::Kind::Plane: {
+      if (base.clip) {
+        const Aabb region = base.clip->region.bounds();
+        if (!(std::isfinite(region.lo.x) && std::isfinite(region.lo.y) && std::isfinite(region.lo.z) &&
+              std::isfinite(region.hi.x) && std::isfinite(region.hi.y) && std::isfinite(region.hi.z)))
+          throw SceneError(n.pos, "a plane in intersection, difference or merge must be cut by a bounded operand "
+                                  "(sphere, box, cylinder, cone) in ris");
+      }
       DMat4 m;
       ScenePlane pl;
       static_cast<ShapeBase&>(pl) = base;

@@ -13,6 +13,9 @@ std::uint64_t shape_count(const Node& n) {
   std::uint64_t count = 0;
   switch (n.kind) {
     case Node::Kind::Union:
+    case Node::Kind::Intersection:
+    case Node::Kind::Difference:
+    case Node::Kind::Merge:
     case Node::Kind::Reference:
       for (const auto& c : n.children) count = std::min(count + c->shapes, kMaxShapes + 1);
       return count;
@@ -25,9 +28,6 @@ std::uint64_t shape_count(const Node& n) {
 
 const char* unsupported_object(const std::string& w) {
   static const std::map<std::string, const char*> k = {
-      {"difference", "CSG difference is outside the ris subset (only union)"},
-      {"intersection", "CSG intersection is outside the ris subset (only union)"},
-      {"merge", "CSG merge is outside the ris subset (only union)"},
       {"torus", "the torus object is outside the ris subset"},
       {"isosurface", "isosurfaces are outside the ris subset"},
       {"parametric", "parametric surfaces are outside the ris subset"},
@@ -181,7 +181,10 @@ bool Parser::parse_modifier(Node& n) {
   const Token& t = peek();
   if (t.kind != Token::Kind::Ident) return false;
   const std::string w = t.text;
-  if (w == "open" && n.kind == Node::Kind::Cone) {
+  if (w == "inverse") {
+    take();
+    n.inverse = !n.inverse;
+  } else if (w == "open" && n.kind == Node::Kind::Cone) {
     take();
     n.open = true;
   } else if (w == "texture") {
@@ -554,8 +557,10 @@ NodePtr Parser::parse_object() {
     }
     if (n->faces.empty()) fail(kw.pos, "mesh2 has no faces");
     if (accept_ident("inside_vector")) parse_vec3("inside_vector");
-  } else if (w == "union") {
-    n->kind = Node::Kind::Union;
+  } else if (w == "union" || w == "intersection" || w == "difference" || w == "merge") {
+    n->kind = w == "union" ? Node::Kind::Union
+              : w == "intersection" ? Node::Kind::Intersection
+              : w == "difference" ? Node::Kind::Difference : Node::Kind::Merge;
     for (;;) {
       if (peek().is_punct("}")) break;
       if (at_object_start()) {
@@ -564,10 +569,10 @@ NodePtr Parser::parse_object() {
       }
       if (parse_modifier(*n)) continue;
       if (peek().kind == Token::Kind::Ident && lookup(peek().text))
-        fail_here("a declared object inside a union is written object { " + peek().text + " }");
-      fail_here("expected an object, a modifier or '}' in union, found " + describe(peek()));
+        fail_here("a declared object inside a " + w + " is written object { " + peek().text + " }");
+      fail_here("expected an object, a modifier or '}' in " + w + ", found " + describe(peek()));
     }
-    if (n->children.empty()) fail(kw.pos, "union has no objects");
+    if (n->children.empty()) fail(kw.pos, w + " has no objects");
   } else if (w == "object") {
     n->kind = Node::Kind::Reference;
     if (at_object_start()) {

@@ -13,6 +13,7 @@
 #include "common/scene/albedo_texture.hpp"
 #include "common/math.hpp"
 #include "common/scene/error.hpp"
+#include "common/shapes/csg.hpp"
 #include "common/shapes/plane.hpp"
 #include "common/shapes/primitive.hpp"
 
@@ -57,6 +58,8 @@ struct ShapeBase {
   bool has_xform = false;  // when true the geometry is in object space, placed by xform
   // The placement, shared (a shape without one, such as every mesh triangle, pays one pointer).
   std::shared_ptr<const Xform> xform;
+  // A CSG operand's surface: only the part inside clip->region is there (common/shapes/csg.hpp).
+  std::shared_ptr<const Clip> clip;
 
   // Places the shape by x (has_xform = true).
   void set_xform(const Xform& x) {

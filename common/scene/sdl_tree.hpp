@@ -122,6 +122,7 @@ struct Node {
   enum class Kind {
     Sphere, Box, Plane, Disc, Triangle, SmoothTriangle, Polygon, Mesh, Cone,  // shapes (Cone: cone, cylinder)
     Union, Reference, Light,                                             // structure
+    Intersection, Difference, Merge,                                     // CSG (common/shapes/csg.hpp)
     RectLight, SphereLight, PointLight,                                  // ris.inc, native
     Unsupported  // an object outside the subset: it may be declared, never placed (unsupported says why)
   };
@@ -148,6 +149,7 @@ struct Node {
   bool texture_keyword = false;  // a `texture { }` was written in this node's modifiers
   std::optional<Interior> interior;
   bool no_shadow = false;
+  bool inverse = false;  // POV-Ray's inverse: inside and outside exchanged, the normals reversed
   std::uint64_t shapes = 0;  // primitives this node expands to (saturating): bounds the flattening
   // Why this object (or one inside it) cannot be rendered, and where: a scene may declare such an
   // object (the standard include files declare many), placing it is the error.

@@ -4,6 +4,7 @@
 
 #include "common/math.hpp"
 #include "common/ray.hpp"
+#include "common/shapes/bounds.hpp"
 #include "common/shapes/hit.hpp"
 #include "common/shapes/planar.hpp"
 
@@ -14,6 +15,8 @@ struct Plane {
   float distance = 0.0f;
 
   Vec3 normal() const { return n; }
+  // Unbounded: a plane enters the BVH only as a CSG operand, cut by the region it is clipped to.
+  Aabb bounds() const { return {Vec3(-kInfinity), Vec3(kInfinity)}; }
   Vec3 point() const { return distance * n; }
 
   // Hit in (0, tmax): ng = n, uv = the coordinates in the plane's frame.

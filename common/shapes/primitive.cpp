@@ -50,6 +50,19 @@ bool intersect_shape(const Shape& s, const Ray& ray, float tmax, Hit& hit) {
 Aabb ShapePrimitive::world_bounds() const {
   Aabb local = shape_bounds(shape);
   if (local.empty()) return local;
+  if (clip) {
+    // Static (the loader refuses moving CSG): the shape's box cut by the region's.
+    const Aabb region = clip->region.bounds();
+    if (std::holds_alternative<Plane>(shape)) return region;
+    Vec3 corners[8];
+    transformed_corners(local, to_world, corners);
+    Aabb out;
+    for (const Vec3& c : corners) out.extend(c);
+    out = padded(out, 0.0f);
+    out.lo = glm::max(out.lo, region.lo);
+    out.hi = glm::min(out.hi, region.hi);
+    return out;
+  }
   Aabb out;
   Vec3 corners[8];
   if (!moves()) {

@@ -17,18 +17,21 @@
 #include "common/ray.hpp"
 #include "common/shapes/box.hpp"
 #include "common/shapes/cone.hpp"
+#include "common/shapes/csg.hpp"
 #include "common/shapes/disc.hpp"
 #include "common/shapes/hit.hpp"
+#include "common/shapes/plane.hpp"
 #include "common/shapes/polygon.hpp"
 #include "common/shapes/sphere.hpp"
 #include "common/shapes/triangle.hpp"
 
 #include <functional>
+#include <memory>
 #include <variant>
 
 namespace ris {
 
-using Shape = std::variant<Sphere, Disc, Box, Polygon, Triangle, Cone>;
+using Shape = std::variant<Sphere, Disc, Box, Polygon, Triangle, Cone, Plane>;
 // Object to world at a time in the shutter interval [0, 1] (supplied by the scene).
 using Motion = std::function<Mat4(float time)>;
 
@@ -38,6 +41,7 @@ struct ShapePrimitive {
   Shape shape;
   Mat4 to_world{1.0f};  // used when motion is empty; identity leaves the shape in world space
   Motion motion;        // when set, the shape moves and to_world is ignored
+  std::shared_ptr<const Clip> clip;  // a CSG operand's surface: only its hits inside clip->region
 
   bool moves() const { return static_cast<bool>(motion); }
   // World bounds over the whole shutter (see the guarantee above).
