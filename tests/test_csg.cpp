@@ -94,3 +94,15 @@ TEST_CASE("an operand without an inside is refused where it is written", "[unit]
   check_scene_error("difference { plane { y, 0 } sphere { 0, 1 } }", "cut by a bounded operand", 1, 14);
   check_scene_error("intersection { sphere { 0, 1 } sphere { x, 1 } translate clock * x }", "moving intersection", 1, 1);
 }
+
+TEST_CASE("clipped_by keeps the surface inside the clipping solid and leaves it open", "[unit]") {
+  // A unit sphere clipped by the half-space below y = 0.5, moved with the object: a ray down the
+  // axis passes the cut cap and meets only the inside of the bottom.
+  Csg cut("sphere { 0, 1 clipped_by { plane { y, 0.5 } } translate <0, 0, 3> }");
+  const auto hits = cut.hits(Vec3(0.0f, 5.0f, 3.0f), Vec3(0.0f, -1.0f, 0.0f));
+  REQUIRE(hits.size() == 1);
+  CHECK(hits[0].hit.p.y == Approx(-1.0f).margin(1e-5));
+  CHECK(cut.hits(Vec3(0.0f, 5.0f, 0.0f), Vec3(0.0f, -1.0f, 0.0f)).empty());  // the clip moved too
+  Csg uncut("sphere { 0, 1 translate <0, 0, 3> }");
+  CHECK(uncut.hits(Vec3(0.0f, 5.0f, 3.0f), Vec3(0.0f, -1.0f, 0.0f)).size() == 2);
+}

@@ -293,3 +293,11 @@ TEST_CASE("a directive right after an array's size runs after the array is decla
   CHECK(float_of("A[1]", "#declare A = array[2]\n#declare H = 0;\n#while (H < 2) #declare A[H] = 10 + H; #declare H = H + 1; #end") ==
         11.0f);
 }
+
+TEST_CASE("the commas of a vector are optional as in POV-Ray", "[unit]") {
+  const Vec3 v = vec_of("<A B -1>", "#declare A = 2; #declare B = 3;");
+  CHECK(v.x == 2.0f);
+  CHECK(v.y == 2.0f);  // B -1 is one expression: 3 - 1
+  CHECK(v.z == 0.0f);
+  CHECK(vec_of("<1 2 3>") == Vec3(1.0f, 2.0f, 3.0f));
+}

@@ -60,7 +60,7 @@ TEST_CASE("syntax errors point at the offending token", "[unit]") {
   check_error("sphere { 0, 1 2 }", "expected an object modifier or '}', found number 2", 1, 15);
   check_error("sphere { 0, 1", "found end of file", 1, 14);
   check_error("sphere { <1, 2, 3, 4, 5, 6>, 1 }", "2 to 5 components", 1, 10);
-  check_error("sphere { <1, 2 1 }", "expected ',' or '>'", 1, 16);
+  check_error("sphere { <1, 2 1 }", "expected ',' or '>' in a vector, found '}'", 1, 18);
   check_error("#declare = 3;", "identifier to declare", 1, 10);
   check_error("#declare x = 3;", "reserved word", 1, 10);
   check_error("box { 0, 1 } @", "unexpected character '@'", 1, 14);
@@ -92,7 +92,7 @@ TEST_CASE("bad input inside a mesh's plain vectors is located on its line and co
   const std::string head = "mesh2 {\n vertex_vectors { 3,\n  <0, 0, 0>,\n  <1,\n 0, 0>,\n";
   const std::string tail = "\n }\n face_indices { 1, <0, 1, 2> }\n}\n";
   check_error(head + "  <0, 1e999, 0>" + tail, "out of range", 6, 7);
-  check_error(head + "  <0, 1 0>" + tail, "expected", 6, 9);
+  check_error(head + "  <0, 1 0 0 0 0>" + tail, "expected ',' or '>'", 6, 15);
   check_error(head + "  <0, 1, 0 >>" + tail, "", 6, 13);
   check_error(head + "  <0, 1, q>" + tail, "q", 6, 10);
   check_error("mesh2 {\n vertex_vectors { 3, <0, 0, 0>, <1, 0, 0>, <0, 1, 0> }\n face_indices { 1,\n  <0, 1, 3> }\n}",

@@ -75,6 +75,20 @@ void Flattener::place(const NodePtr& n, Chain chain, const Texture* inherited, c
     ~Flip() { flip = saved; }
   } restore{flip_, flip_};
   if (n->inverse) flip_ = !flip_;
+  // clipped_by: the surfaces below keep only their points inside every clipping solid, which
+  // moves with the object (POV-Ray 3.4.7.1).
+  struct Unclip {
+    std::vector<Solid>& clip;
+    const size_t kept;
+    ~Unclip() { clip.resize(kept); }
+  } unclip{clip_, clip_.size()};
+  if (!n->clipped_by.empty()) {
+    DMat4 at0;
+    if (moves(chain, [](double) { return DMat4(1.0); }, at0))
+      throw SceneError(n->pos, "clipped_by on a moving object is outside the ris subset (the clip is placed once)");
+    for (const auto& c : n->clipped_by)
+      if (std::optional<Solid> s = solid_of(c, chain)) clip_.push_back(std::move(*s));
+  }
   switch (n->kind) {
     case Node::Kind::Intersection:
     case Node::Kind::Difference:

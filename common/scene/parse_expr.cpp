@@ -75,7 +75,9 @@ ExprPtr Parser::parse_primary(const Token& tok) {
   if (tok.is_punct("<")) {
     Depth inner(*this, pos);
     std::vector<ExprPtr> c{parse_expr()};
-    while (accept_punct(",")) c.push_back(parse_expr());
+    // The commas are optional, as POV-Ray's Parse_Comma makes them: <A B C> is <A, B, C>.
+    while (accept_punct(",") || (c.size() < 5 && at_float_start() && !peek().is_punct("-") && !peek().is_punct("+")))
+      c.push_back(parse_expr());
     if (!peek().is_punct(">")) fail_here("expected ',' or '>' in a vector, found " + describe(peek()));
     take();
     if (c.size() < 2 || c.size() > 5) fail(pos, "a vector has 2 to 5 components, not " + std::to_string(c.size()));

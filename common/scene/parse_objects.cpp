@@ -222,10 +222,27 @@ bool Parser::parse_modifier(Node& n) {
     Token k = take();
     skip_block(k.pos);
     warn_once(w, k.pos, w + " { } skipped: path tracing needs no photon or radiosity settings");
-  } else if (w == "inverse" || w == "clipped_by" || w == "no_image" || w == "no_reflection" || w == "open" ||
+  } else if (w == "clipped_by") {
+    const Token k = take();
+    expect_punct("{", "after clipped_by");
+    if (accept_ident("bounded_by")) {  // clipped_by { bounded_by }: clipped by the bounds, which ris has none of
+      warn_once("clipped_by bounded_by", k.pos, "clipped_by { bounded_by } ignored: ris keeps no bounded_by objects");
+    } else {
+      while (!peek().is_punct("}")) {
+        if (!at_object_start()) fail_here("expected an object in clipped_by, found " + describe(peek()));
+        n.clipped_by.push_back(parse_object());
+        const NodePtr& c = n.clipped_by.back();
+        if (!c->unsupported.empty() && n.unsupported.empty()) {
+          n.unsupported = c->unsupported;
+          n.unsupported_pos = c->unsupported_pos;
+        }
+      }
+    }
+    expect_punct("}", "to close clipped_by");
+  } else if (w == "inverse" || w == "no_image" || w == "no_reflection" || w == "open" ||
              w == "interior_texture") {
     Token k = take();
-    if (w == "clipped_by" || w == "interior_texture") skip_block(k.pos);
+    if (w == "interior_texture") skip_block(k.pos);
     if (n.unsupported.empty()) {
       n.unsupported = "object modifier '" + w + "' is outside the ris subset";
       n.unsupported_pos = k.pos;

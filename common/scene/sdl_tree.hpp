@@ -149,6 +149,7 @@ struct Node {
   bool texture_keyword = false;  // a `texture { }` was written in this node's modifiers
   std::optional<Interior> interior;
   bool no_shadow = false;
+  std::vector<NodePtr> clipped_by;  // clipped_by { solids }: only the surface inside all of them
   bool inverse = false;  // POV-Ray's inverse: inside and outside exchanged, the normals reversed
   std::uint64_t shapes = 0;  // primitives this node expands to (saturating): bounds the flattening
   // Why this object (or one inside it) cannot be rendered, and where: a scene may declare such an
