@@ -11,7 +11,7 @@
 namespace ris {
 namespace {
 
-constexpr int kKinds = 6;  // the kinds of ShapeRef::Kind
+constexpr int kKinds = 7;  // the kinds of ShapeRef::Kind
 
 int kind_index(ShapeRef::Kind k) { return static_cast<int>(k); }
 
@@ -85,7 +85,7 @@ std::optional<std::vector<Triangle>> polygon_fan(const ScenePolygon& p) {
 
 // Counts of degenerate input, reported once per kind.
 struct Degenerate {
-  int triangles = 0, spheres = 0, discs = 0, boxes = 0, planes = 0, normals = 0;
+  int triangles = 0, spheres = 0, discs = 0, boxes = 0, cones = 0, planes = 0, normals = 0;
 };
 
 }  // namespace
@@ -118,7 +118,7 @@ World::World(const Scene& scene, int threads) : scene_(&scene) {
     for (const auto& shape : list) any_no_shadow = any_no_shadow || shape.no_shadow;
   };
   note(scene.spheres), note(scene.triangles), note(scene.boxes), note(scene.discs);
-  note(scene.polygons), note(scene.planes);
+  note(scene.polygons), note(scene.cones), note(scene.planes);
   Degenerate bad;
   // A shape goes into the lists as a ShapePrimitive placed by its motion, its transform, or
   // nothing.
@@ -129,6 +129,7 @@ World::World(const Scene& scene, int threads) : scene_(&scene) {
       p.motion = scene.motions[b.motion];
     else if (b.has_xform)
       p.to_world = b.placement().to_world;
+    p.clip = b.clip;
     return p;
   };
   auto add = [&](const ShapeBase& b, auto&& into) {
@@ -164,7 +165,7 @@ World::World(const Scene& scene, int threads) : scene_(&scene) {
       world = Triangle{place(g.p0), place(g.p1), place(g.p2)};
       if (world->normal() == Vec3(0.0f)) world.reset();
     }
-    if (world)
+    if (world && !t.clip)
       add(t, [&](Compiled& c) { c.add_triangle(*world, ref); });
     else
       add(t, [&](Compiled& c) { c.add_shape(primitive(g, t), ref); });
@@ -196,7 +197,7 @@ World::World(const Scene& scene, int threads) : scene_(&scene) {
   // the inset of its hit points from the edges (inset_placed_box).
   auto box_as_triangles = [&](const SceneBox& b, ShapeRef ref) {
     const Vec3 e = b.geom.hi - b.geom.lo;
-    if (b.motion >= 0 || !(e.x > 0.0f && e.y > 0.0f && e.z > 0.0f)) return false;
+    if (b.motion >= 0 || b.clip || !(e.x > 0.0f && e.y > 0.0f && e.z > 0.0f)) return false;
     const glm::dmat4 m = placement(b);
     const std::array<Triangle, 12> tris = box_triangles(b.geom, m);
     if (!all_proper(tris)) return false;
@@ -226,7 +227,7 @@ World::World(const Scene& scene, int threads) : scene_(&scene) {
       &bad.discs, stays_analytic);
   int no_polygon = 0;  // Polygon::from_points already refuses degenerate outlines
   auto polygon_as_triangles = [&](const ScenePolygon& p, ShapeRef ref) {
-    if (p.motion >= 0) return false;
+    if (p.motion >= 0 || p.clip) return false;
     const std::optional<std::vector<Triangle>> fan = polygon_fan(p);
     if (!fan) return false;
     for (const Triangle& t : *fan) add(p, [&](Compiled& c) { c.add_triangle(t, ref); });
@@ -235,6 +236,13 @@ World::World(const Scene& scene, int threads) : scene_(&scene) {
   add_analytic(
       scene.polygons, ShapeRef::Kind::Polygon, "polygon", [](const Polygon&) { return false; },
       &no_polygon, polygon_as_triangles);
+  add_analytic(
+      scene.cones, ShapeRef::Kind::Cone, "cone",
+      [](const Cone& g) {
+        return !finite(g.base) || !finite(g.cap) || g.base == g.cap || !std::isfinite(g.base_radius) ||
+               !std::isfinite(g.cap_radius) || !(std::max(g.base_radius, g.cap_radius) > 0.0f);
+      },
+      &bad.cones, stays_analytic);
   std::vector<std::pair<int, ScenePlane>> moving;
   for (size_t i = 0; i < scene.planes.size(); ++i) {
     const ScenePlane& p = scene.planes[i];
@@ -242,6 +250,10 @@ World::World(const Scene& scene, int threads) : scene_(&scene) {
     ShapeRef ref{ShapeRef::Kind::Plane, static_cast<int>(i)};
     if (!good_direction(p.geom.n) || !std::isfinite(p.geom.distance)) {
       ++bad.planes;
+      continue;
+    }
+    if (p.clip) {  // a CSG operand: a primitive cut to its region's bounds
+      add(p, [&](Compiled& c) { c.add_shape(primitive(p.geom, p), ref); });
       continue;
     }
     if (p.motion >= 0 || p.has_xform) {
@@ -270,6 +282,7 @@ World::World(const Scene& scene, int threads) : scene_(&scene) {
   emitter_index[kind_index(ShapeRef::Kind::Box)].assign(scene.boxes.size(), -1);
   emitter_index[kind_index(ShapeRef::Kind::Disc)].assign(scene.discs.size(), -1);
   emitter_index[kind_index(ShapeRef::Kind::Polygon)].assign(scene.polygons.size(), -1);
+  emitter_index[kind_index(ShapeRef::Kind::Cone)].assign(scene.cones.size(), -1);
   emitter_index[kind_index(ShapeRef::Kind::Plane)].assign(scene.planes.size(), -1);
   for (size_t e = 0; e < scene.emitters.size(); ++e) {
     ShapeRef r = scene.emitters[e];
@@ -301,6 +314,7 @@ World::World(const Scene& scene, int threads) : scene_(&scene) {
   warn(bad.spheres, "sphere(s) of zero or non-finite radius left out");
   warn(bad.boxes, "box(es) of zero area or non-finite corners left out");
   warn(bad.discs, "disc(s) of zero area or a bad normal left out");
+  warn(bad.cones, "cone(s) or cylinder(s) of zero length or radius left out");
   warn(bad.planes, "plane(s) with a zero or non-finite normal left out");
   warn(bad.normals,
        "triangle(s) with a zero or non-finite mesh normal: shaded with the geometric normal");
@@ -319,6 +333,8 @@ const ShapeBase& shape_base(const Scene& s, ShapeRef ref) {
       return s.discs[ref.index];
     case ShapeRef::Kind::Polygon:
       return s.polygons[ref.index];
+    case ShapeRef::Kind::Cone:
+      return s.cones[ref.index];
     case ShapeRef::Kind::Plane:
       break;
   }

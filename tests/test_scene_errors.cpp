@@ -35,15 +35,21 @@ TEST_CASE("every number must be finite", "[unit]") {
 
 TEST_CASE("unknown keywords and unsupported constructs are named", "[unit]") {
   check_error("foo { }", "undeclared identifier 'foo'", 1, 1);
-  check_error("\n  difference { box { 0, 1 } sphere { 0, 1 } }", "CSG difference", 2, 3);
-  check_error("cylinder { 0, y, 1 }", "cylinder", 1, 1);
+  check_error("\n  difference { box { 0, 1 } mesh { triangle { 0, x, y } } }", "has no inside", 2, 29);
+  check_error("torus { 1, 0.2 }", "torus", 1, 1);
+  check_error("cylinder { 0, 0, 1 }", "the same point", 1, 1);
+  check_error("cylinder { 0, y, 0 }", "radius must be positive", 1, 18);
+  check_error("cone { 0, 0, y, 0 }", "positive radius at one end", 1, 1);
+  check_error("cone { 0, -1, y, 0 }", "must not be negative", 1, 11);
+  check_error("cylinder { 0, y, 1 pigment { rgb 1 } finish { emission 1 } }", "emitting cylinder", 1, 1);
   check_error("#if (1) sphere { 0, 1 }", "#if has no #end before the end of the file", 1, 1);
   check_error("#macro M() sphere { 0, 1 }", "#macro has no #end before the end of the file", 1, 1);
   check_error("sphere { 0, 1 pigment { agate } }", "pigment pattern 'agate'", 1, 25);
   check_error("sphere { 0, 1 finish { irid { 0.3 } } }", "irid", 1, 24);
   check_error("camera { fisheye }", "fisheye", 1, 10);
   check_error("sphere { 0, 1 frobnicate }", "expected an object modifier", 1, 15);
-  check_error("sky_sphere { pigment { checker } }", "sky_sphere pigment pattern", 1, 14);
+  check_error("sky_sphere { pigment { agate } }", "pigment pattern 'agate'", 1, 24);
+  check_error("sky_sphere { pigment { checker } translate clock * x }", "sky would move", 1, 1);
   check_error("RectLight(0, x, z, 1)", "#include \"ris.inc\"", 1, 1);
   check_error("#include \"no_such_file.inc\"", "not found", 1, 10);
   check_error("global_settings { max_trace_level 1.5 }", "whole number", 1, 35);
@@ -54,7 +60,7 @@ TEST_CASE("syntax errors point at the offending token", "[unit]") {
   check_error("sphere { 0, 1 2 }", "expected an object modifier or '}', found number 2", 1, 15);
   check_error("sphere { 0, 1", "found end of file", 1, 14);
   check_error("sphere { <1, 2, 3, 4, 5, 6>, 1 }", "2 to 5 components", 1, 10);
-  check_error("sphere { <1, 2 1 }", "expected ',' or '>'", 1, 16);
+  check_error("sphere { <1, 2 1 }", "expected ',' or '>' in a vector, found '}'", 1, 18);
   check_error("#declare = 3;", "identifier to declare", 1, 10);
   check_error("#declare x = 3;", "reserved word", 1, 10);
   check_error("box { 0, 1 } @", "unexpected character '@'", 1, 14);
@@ -86,7 +92,7 @@ TEST_CASE("bad input inside a mesh's plain vectors is located on its line and co
   const std::string head = "mesh2 {\n vertex_vectors { 3,\n  <0, 0, 0>,\n  <1,\n 0, 0>,\n";
   const std::string tail = "\n }\n face_indices { 1, <0, 1, 2> }\n}\n";
   check_error(head + "  <0, 1e999, 0>" + tail, "out of range", 6, 7);
-  check_error(head + "  <0, 1 0>" + tail, "expected", 6, 9);
+  check_error(head + "  <0, 1 0 0 0 0>" + tail, "expected ',' or '>'", 6, 15);
   check_error(head + "  <0, 1, 0 >>" + tail, "", 6, 13);
   check_error(head + "  <0, 1, q>" + tail, "q", 6, 10);
   check_error("mesh2 {\n vertex_vectors { 3, <0, 0, 0>, <1, 0, 0>, <0, 1, 0> }\n face_indices { 1,\n  <0, 1, 3> }\n}",
@@ -174,7 +180,7 @@ TEST_CASE("ris_scene exits 2 on a bad scene and prints the error", "[unit]") {
   std::ifstream e(err);
   std::stringstream msg;
   msg << e.rdbuf();
-  CHECK(msg.str().find(bad.string() + ":2:1: error: CSG merge") != std::string::npos);
+  CHECK(msg.str().find(bad.string() + ":2:1: error: merge has no objects") != std::string::npos);
   CHECK(fs::file_size(out) == 0);
   // A bad command line names itself as an error, exit 2, nothing on stdout.
   for (const std::string args : {"--size 0x5 ", "--bogus ", "--include", ""}) {

@@ -13,6 +13,9 @@ std::uint64_t shape_count(const Node& n) {
   std::uint64_t count = 0;
   switch (n.kind) {
     case Node::Kind::Union:
+    case Node::Kind::Intersection:
+    case Node::Kind::Difference:
+    case Node::Kind::Merge:
     case Node::Kind::Reference:
       for (const auto& c : n.children) count = std::min(count + c->shapes, kMaxShapes + 1);
       return count;
@@ -25,13 +28,7 @@ std::uint64_t shape_count(const Node& n) {
 
 const char* unsupported_object(const std::string& w) {
   static const std::map<std::string, const char*> k = {
-      {"difference", "CSG difference is outside the ris subset (only union)"},
-      {"intersection", "CSG intersection is outside the ris subset (only union)"},
-      {"merge", "CSG merge is outside the ris subset (only union)"},
-      {"cylinder", "the cylinder object is outside the ris subset"},
-      {"cone", "the cone object is outside the ris subset"},
       {"torus", "the torus object is outside the ris subset"},
-      {"text", "the text object is outside the ris subset"},
       {"isosurface", "isosurfaces are outside the ris subset"},
       {"parametric", "parametric surfaces are outside the ris subset"},
       {"blob", "blobs are outside the ris subset"},
@@ -72,6 +69,19 @@ NodePtr Parser::parse_unsupported_object(const Token& kw, const char* why) {
   n->unsupported = why;
   n->unsupported_pos = kw.pos;
   skip_block(kw.pos);
+  return n;
+}
+
+// text { ttf "font.ttf" "string" ... }: ris reads no TrueType fonts. The object is read to its closing
+// brace and left out (an empty union), with one warning: text in the example scenes labels a
+// picture, and the rest of the scene renders as written.
+NodePtr Parser::parse_skipped_text(const Token& kw) {
+  auto n = std::make_shared<Node>();
+  n->kind = Node::Kind::Union;
+  n->keyword = kw.text;
+  n->pos = kw.pos;
+  skip_block(kw.pos);
+  warn_once("text", kw.pos, "text objects are left out: ris reads no TrueType fonts");
   return n;
 }
 
@@ -171,7 +181,13 @@ bool Parser::parse_modifier(Node& n) {
   const Token& t = peek();
   if (t.kind != Token::Kind::Ident) return false;
   const std::string w = t.text;
-  if (w == "texture") {
+  if (w == "inverse") {
+    take();
+    n.inverse = !n.inverse;
+  } else if (w == "open" && n.kind == Node::Kind::Cone) {
+    take();
+    n.open = true;
+  } else if (w == "texture") {
     Token k = take();
     // POV-Ray layers a second texture over the first (layered textures, outside the subset): we
     // keep only the last one and say so.
@@ -206,10 +222,27 @@ bool Parser::parse_modifier(Node& n) {
     Token k = take();
     skip_block(k.pos);
     warn_once(w, k.pos, w + " { } skipped: path tracing needs no photon or radiosity settings");
-  } else if (w == "inverse" || w == "clipped_by" || w == "no_image" || w == "no_reflection" || w == "open" ||
+  } else if (w == "clipped_by") {
+    const Token k = take();
+    expect_punct("{", "after clipped_by");
+    if (accept_ident("bounded_by")) {  // clipped_by { bounded_by }: clipped by the bounds, which ris has none of
+      warn_once("clipped_by bounded_by", k.pos, "clipped_by { bounded_by } ignored: ris keeps no bounded_by objects");
+    } else {
+      while (!peek().is_punct("}")) {
+        if (!at_object_start()) fail_here("expected an object in clipped_by, found " + describe(peek()));
+        n.clipped_by.push_back(parse_object());
+        const NodePtr& c = n.clipped_by.back();
+        if (!c->unsupported.empty() && n.unsupported.empty()) {
+          n.unsupported = c->unsupported;
+          n.unsupported_pos = c->unsupported_pos;
+        }
+      }
+    }
+    expect_punct("}", "to close clipped_by");
+  } else if (w == "inverse" || w == "no_image" || w == "no_reflection" || w == "open" ||
              w == "interior_texture") {
     Token k = take();
-    if (w == "clipped_by" || w == "interior_texture") skip_block(k.pos);
+    if (w == "interior_texture") skip_block(k.pos);
     if (n.unsupported.empty()) {
       n.unsupported = "object modifier '" + w + "' is outside the ris subset";
       n.unsupported_pos = k.pos;
@@ -364,6 +397,7 @@ NodePtr Parser::parse_object() {
   Depth guard(*this, kw.pos);
   const std::string& w = kw.text;
   if (const char* why = unsupported_object(w)) return parse_unsupported_object(kw, why);
+  if (w == "text") return parse_skipped_text(kw);
   count(kw.text);
   if (w == "RectLight" || w == "SphereLight" || w == "PointLight") return parse_ris_light(kw);
   if (w == "light_source") return parse_light_source(kw);
@@ -399,6 +433,27 @@ NodePtr Parser::parse_object() {
     comma();
     n->a = parse_float("the disc radius");
     if (accept_punct(",")) n->b = parse_non_negative("the disc hole radius");
+  } else if (w == "cylinder" || w == "cone") {
+    // cylinder { base, cap, radius } and cone { base, base_radius, cap, cap_radius }
+    n->kind = Node::Kind::Cone;
+    const bool cone = w == "cone";
+    n->points.push_back(parse_vec3("the base point"));
+    comma();
+    if (cone) {
+      n->a = parse_non_negative("the base radius");
+      comma();
+    }
+    n->points.push_back(parse_vec3("the cap point"));
+    comma();
+    if (cone) {
+      n->b = parse_non_negative("the cap radius");
+    } else {
+      const SourcePos at = peek().pos;
+      n->a = n->b = parse_float("the cylinder radius");
+      if (!(n->a > 0.0)) fail(at, "the cylinder radius must be positive");
+    }
+    if (!(std::max(n->a, n->b) > 0.0)) fail(kw.pos, "a cone needs a positive radius at one end at least");
+    if (n->points[0] == n->points[1]) fail(kw.pos, "the base and cap points of a " + w + " are the same point");
   } else if (w == "triangle" || w == "smooth_triangle") {
     bool smooth = w == "smooth_triangle";
     n->kind = smooth ? Node::Kind::SmoothTriangle : Node::Kind::Triangle;
@@ -519,8 +574,10 @@ NodePtr Parser::parse_object() {
     }
     if (n->faces.empty()) fail(kw.pos, "mesh2 has no faces");
     if (accept_ident("inside_vector")) parse_vec3("inside_vector");
-  } else if (w == "union") {
-    n->kind = Node::Kind::Union;
+  } else if (w == "union" || w == "intersection" || w == "difference" || w == "merge") {
+    n->kind = w == "union" ? Node::Kind::Union
+              : w == "intersection" ? Node::Kind::Intersection
+              : w == "difference" ? Node::Kind::Difference : Node::Kind::Merge;
     for (;;) {
       if (peek().is_punct("}")) break;
       if (at_object_start()) {
@@ -529,10 +586,10 @@ NodePtr Parser::parse_object() {
       }
       if (parse_modifier(*n)) continue;
       if (peek().kind == Token::Kind::Ident && lookup(peek().text))
-        fail_here("a declared object inside a union is written object { " + peek().text + " }");
-      fail_here("expected an object, a modifier or '}' in union, found " + describe(peek()));
+        fail_here("a declared object inside a " + w + " is written object { " + peek().text + " }");
+      fail_here("expected an object, a modifier or '}' in " + w + ", found " + describe(peek()));
     }
-    if (n->children.empty()) fail(kw.pos, "union has no objects");
+    if (n->children.empty()) fail(kw.pos, w + " has no objects");
   } else if (w == "object") {
     n->kind = Node::Kind::Reference;
     if (at_object_start()) {
