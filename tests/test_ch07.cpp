@@ -16,7 +16,7 @@
 #include <string>
 #include <vector>
 
-#include "chapters/07_mis/mis_direct.hpp"
+#include "chapters/07_mis/mis_radiance.hpp"
 #include "common/film.hpp"
 #include "common/rng.hpp"
 #include "common/scene/loader.hpp"

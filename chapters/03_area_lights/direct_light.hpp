@@ -7,7 +7,9 @@
 //     theta_x| dwi,
 // where y(wi) is the emitter point seen from x along wi (or nothing when something is in between:
 // the shadow). Estimated with N light samples (--light-samples N), each chosen by the Lights module
-// (common/lights.hpp):
+// (common/lights.hpp) and each term computed by estimate_light_sample
+// (common/light_sample_estimate.hpp, the chapter's exercise; chapters 07-13 take their light
+// samples with it too):
 //     L ~ Le(x, wo) + 1/N sum_k  f(wo, wi_k) L_k |cos theta_k| V(x, y_k) / pdf_sa(wi_k),
 // where pdf_sa is the solid-angle density of the whole choice: a light picked by power or uniformly
 // (pmf, --light-selection), then a point on it
@@ -37,6 +39,7 @@
 #include "common/bsdf.hpp"
 #include "common/camera_sample.hpp"
 #include "common/filter.hpp"
+#include "common/light_sample_estimate.hpp"
 #include "common/lights.hpp"
 #include "common/render.hpp"
 #include "common/sampler.hpp"
@@ -57,23 +60,15 @@ inline Rgb direct_light(const World& world, const Lights& lights, const SurfaceH
   // itself: on an emitter (a point of a sphere light), rounding decides whether hit.p lies inside
   // or outside the sphere, and the wrong answer loses samples (a biased furnace).
   const Vec3 x = offset_ray_origin(h.hit.p, h.hit.p_error, h.hit.ng, wo);
-  // BEGIN EXERCISE direct_light
-  // Task: for each of the n_samples light samples, add f(wo, wi) L |cos| / pdf_sa to sum when its
-  // shadow ray is not blocked, and count the shadow rays traced in *rays.
   for (int k = 0; k < n_samples; ++k) {
     const float u_select = sampler.get_1d(SampleUse::LightSelect);
     const Vec2 u = sampler.get_2d(SampleUse::Light);
-    LightSample ls;
-    // n_x = 0: the receiver may be lit from either side (two-sided surfaces; Bsdf::eval gives 0
-    // for a wi on the other side of the geometric normal than wo).
-    if (!lights.sample(x, Vec3(0.0f), u_select, u, &ls)) continue;
-    const Rgb f = bsdf.eval(wo, ls.wi);
-    if (max_component(f) <= 0.0f) continue;
-    ++*rays;
-    if (world.occluded(shadow_ray(h.hit, ls))) continue;
-    sum += f * ls.L * (bsdf.abs_cos(ls.wi) / ls.pdf_sa);
+    // One term f L |cos| V / pdf_sa of the sum (the exercise: common/light_sample_estimate.hpp).
+    const LightSampleEstimate e =
+        estimate_light_sample(world, lights, h.hit, x, bsdf, wo, u_select, u);
+    *rays += e.shadow_ray;
+    sum += e.value;
   }
-  // END EXERCISE
   return sum / static_cast<float>(n_samples);
 }
 

@@ -1,12 +1,12 @@
 // ch07_mis: direct light by light sampling, BSDF sampling, or both combined by multiple importance
 // sampling (balance, power, cutoff, maximum heuristics; multi-sample or one-sample). The idea is in
-// mis_direct.hpp; README.md says what to look at.
+// mis_direct.hpp (the pixel sample around it: mis_radiance.hpp); README.md says what to look at.
 #include <exception>
 #include <functional>
 #include <iostream>
 #include <string>
 
-#include "chapters/07_mis/mis_direct.hpp"
+#include "chapters/07_mis/mis_radiance.hpp"
 #include "chapters/07_mis/stderr_csv.hpp"
 #include "common/chapter_run.hpp"
 #include "common/cli.hpp"
@@ -55,7 +55,9 @@ int main(int argc, char** argv) {
                  : std::string();
     });
     cli.parse(argc, argv);
-    mis.strategy = *ris::ch07::parse_strategy(strategy_name);
+    mis.strategy = strategy_name == "light"  ? ris::ch07::Strategy::Light
+                   : strategy_name == "bsdf" ? ris::ch07::Strategy::Bsdf
+                                             : ris::ch07::Strategy::Mis;
     mis.params.heuristic = *ris::parse_heuristic(heuristic_name);
 
     ris::ChapterRun run(program, opt);

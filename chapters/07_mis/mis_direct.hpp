@@ -1,47 +1,46 @@
-// mis_direct: chapter 07's idea in one header. Direct light computed three ways: by sampling the
-// emitters, by sampling the BSDF, and by combining both with multiple importance sampling (the
-// lecture's slides 3-9: two techniques, the balance, power, cutoff and maximum heuristics, the
-// orthogonal surfaces and Veach's plates; Veach and Guibas 1995; Veach 1997, ch. 9).
+// mis_direct: chapter 07's idea in one header. Direct light at the first hit x computed three
+// ways: by sampling the emitters, by sampling the BSDF, and by both, combined by multiple
+// importance sampling (the lecture's slides 3-9: two techniques, the balance, power, cutoff and
+// maximum heuristics, the orthogonal surfaces and Veach's plates; Veach and Guibas 1995; Veach
+// 1997, ch. 9).
 //
-// The quantity is the same as in chapter 03: the reflected radiance at the first hit x, with light
-// straight from the emitters (K = 1 in DESIGN.md's depth convention),
+// The integral is chapter 03's: the light reflected at x that comes straight from the emitters,
 //     L_r(x, wo) = integral over the sphere of  f(wo, wi) Le(y(wi), -wi) V(x, y) |cos theta_i| dwi.
-// Two sampling techniques for wi (the lecture's slide 3, "Different Probabilities"):
-//   light  (ch03) a light chosen by power or uniformly (--light-selection), a point y on it (by
-//          area or by solid angle): the pdf p_L(wi) per steradian includes the selection pmf;
-//          good for small lights and rough surfaces, poor for big lights seen in sharp lobes
-//          (slide 8: "small contribution for large light sources and highly specular surfaces");
-//   bsdf   (ch04) wi from the BSDF's own sample(), the ray traced to what it hits: p_B(wi) the
-//          lobe mixture's pdf; good for sharp lobes and big lights, poor for small lights on rough
-//          surfaces (slide 8: "no contribution if light source is not hit").
-// The multi-sample MIS estimator (Veach 1997, eq. 9.3) with n_L light and n_B BSDF samples:
+// Slide 3 ("different probabilities" for the same integral) gives two sampling techniques for wi:
+//   light  (ch03) a light by the selection pmf, a point y on it: p_L(wi) per steradian. Good for
+//          small lights on rough surfaces; slide 8: "small contribution for large light sources
+//          and highly specular surfaces" (the sampled wi misses the narrow lobe);
+//   bsdf   (ch04) wi from the BSDF's lobes, the ray traced to the emitter it hits: p_B(wi). Good
+//          for sharp lobes and large lights; slide 8: "no contribution if light source is not hit".
+// Each alone is unbiased: F_t = f Le V |cos| / p_t(wi), wi drawn from p_t.
+//
+// Slide 4 combines n_L light and n_B BSDF samples with weights w_t (the multi-sample model,
+// Veach 1997, eq. 9.3):
 //     F = sum_{k<n_L} w_L(wi_k) f Le V |cos| / (n_L p_L(wi_k))
-//       + sum_{j<n_B} w_B(wi_j) f Le |cos| / (n_B p_B(wi_j)),
-// unbiased when w_L + w_B = 1 wherever f Le != 0 and w_t = 0 where p_t = 0 (Veach 1997, 9.2.1).
-// The weights come from common/mis.hpp on q_t = n_t p_t(wi) (slide 5, balance; slide 6, power,
-// cutoff, maximum), computed on ratios so that a pdf of 0 or 1e30 gives a finite weight.
-// The one-sample model (Veach 1997, 9.2.4) picks the light technique with probability
-// c_L = n_L / (n_L + n_B), else the BSDF, and weights on q_t = c_t p_t:  F = w_t f Le |cos| / (c_t
-// p_t).
+//       + sum_{j<n_B} w_B(wi_j) f Le V |cos| / (n_B p_B(wi_j)),
+// unbiased when w_L + w_B = 1 wherever f Le != 0 and w_t = 0 where p_t = 0 (9.2.1). The weights
+// are a posteriori, heuristics of q_t = n_t p_t(wi) (common/mis.hpp, computed on ratios so that a
+// pdf of 0 or 1e30 gives a finite weight):
+//   balance (slide 5)  w_t = q_t / (q_L + q_B)
+//   power   (slide 6)  w_t = q_t^beta / (q_L^beta + q_B^beta)            (--beta, default 2)
+//   cutoff  (slide 6)  balance over the q >= alpha q_max, 0 for the others  (--alpha, 0.1)
+//   maximum (slide 6)  1 for the largest q_t, 0 for the other
+// So every sample needs both pdfs: its own technique's and the one the other technique would
+// have produced the same direction with.
+// The one-sample model (Veach 1997, 9.2.4) takes a single sample: the light technique with
+// probability c_L = n_L / (n_L + n_B), else the BSDF, and F = w_t f Le V |cos| / (c_t p_t), the
+// weights on q_t = c_t p_t.
+// Slides 7 and 9 compare the heuristics on two orthogonal surfaces and on Veach's plates.
 //
-// What only one technique can produce keeps weight 1 (Veach 1997, 9.2.1 with p_other = 0):
-//  - delta lights (POV light_source, ris.inc PointLight): a BSDF ray never hits them;
-//  - emitters the light sampler cannot sample (infinite emissive planes): only BSDF rays see them;
-//  - delta lobes (perfect mirrors, glass): no light sample lands in a Dirac lobe, so, as in ch04,
-//    the camera path follows them and emission seen through them counts with weight 1.
-//
-// The camera ray: box filter (or the pixel centre, for comparing the direct-light estimators
-// alone); a lens sample only with an aperture, a time sample only when something moves (DESIGN.md
-// promise 3).
+// What only one technique can produce keeps weight 1 (9.2.1 with p_other = 0): delta lights
+// (POV light_source, ris.inc PointLight) for light sampling; emitters the light sampler cannot
+// sample (infinite emissive planes) for BSDF sampling; and what is seen through delta lobes
+// (perfect mirrors, glass), which the camera path follows as in ch04 (mis_radiance.hpp: the
+// pixel sample, the delta chain, DirectLight::estimate at each of its vertices).
 #pragma once
 
-#include <cstdint>
-#include <optional>
-#include <string>
-
 #include "common/bsdf.hpp"
-#include "common/camera_sample.hpp"
-#include "common/filter.hpp"
+#include "common/light_sample_estimate.hpp"
 #include "common/lights.hpp"
 #include "common/mis.hpp"
 #include "common/render.hpp"
@@ -54,16 +53,6 @@ namespace ris::ch07 {
 
 enum class Strategy { Light, Bsdf, Mis };
 
-inline std::optional<Strategy> parse_strategy(const std::string& name) {
-  if (name == "light") return Strategy::Light;
-  if (name == "bsdf") return Strategy::Bsdf;
-  if (name == "mis") return Strategy::Mis;
-  return std::nullopt;
-}
-inline const char* strategy_name(Strategy s) {
-  return s == Strategy::Light ? "light" : s == Strategy::Bsdf ? "bsdf" : "mis";
-}
-
 struct MisOptions {
   Strategy strategy = Strategy::Mis;
   MisParams params{Heuristic::Power, 2.0f, 0.1f};
@@ -71,31 +60,19 @@ struct MisOptions {
   int bsdf_samples = 1;     // n_B (ignored by --strategy light)
   bool one_sample = false;  // MIS only: one sample per vertex, the technique chosen by c_L
 
-  // The sample counts the strategy really takes.
+  // The sample counts the strategy really takes: a single strategy is MIS with n_other = 0.
   int n_light() const { return strategy == Strategy::Bsdf ? 0 : light_samples; }
   int n_bsdf() const { return strategy == Strategy::Light ? 0 : bsdf_samples; }
-  // One-sample MIS: the probability of choosing the light technique.
+  // One-sample MIS: the probability c_L of choosing the light technique.
   float c_light() const {
     return static_cast<float>(light_samples) / static_cast<float>(light_samples + bsdf_samples);
   }
 };
 
-// Delta bounces the camera path follows (mirror in mirror, into and out of glass), as in ch04; a
-// cap, since two facing mirrors never end a path. Measured on scenes/glass.pov (96x72, 64 spp,
-// seed 1) against a cap of 64: a cap of 4 loses 1.2 % of the image's mean, 8 loses 4e-5 (6 of
-// 6912 pixels differ; the image mean's standard error is 2 %), 32 nothing; smallpt.pov is the same
-// image at 8 and 64. The cost of 64 over 8 is 0.01 % more rays.
-inline constexpr int kMaxDeltaBounces = 8;
-
-// The material split into what direct-light sampling estimates (Lambert and Phong) and the delta
-// lobes that the camera path follows (mirror, glass): smooth_lobes and delta_lobes (common/bsdf.hpp).
-
-// The weight of a sample of technique `self` with per-steradian pdf pdf_self, when the other
-// technique would have produced the same direction with pdf pdf_other. n_self and n_other are the
-// technique's sample counts (multi-sample, Veach 1997 eq. 9.3: q_t = n_t p_t) or its choice
-// probabilities c_t (one-sample, 9.2.4: q_t = c_t p_t). A technique with count 0 is not used: the
-// other one alone takes weight 1 (the single-strategy estimators). delta_self: the sample comes
-// from a delta light, which the other technique can never produce.
+// w_self of a sample of technique `self` (pdf_self per steradian) that the other technique would
+// have produced with pdf_other: the heuristic on q_t = n_t p_t, where n_t is the technique's
+// sample count (multi-sample) or its choice probability c_t (one-sample). A technique with count
+// 0 is not used, and a delta-light sample (delta_self) cannot come from the other: weight 1.
 inline float technique_weight(const MisParams& params, float n_self, float pdf_self, float n_other,
                               float pdf_other, bool delta_self) {
   // BEGIN EXERCISE technique_weight
@@ -106,22 +83,21 @@ inline float technique_weight(const MisParams& params, float n_self, float pdf_s
   // END EXERCISE
 }
 
-// What one light sample or one BSDF sample at a vertex contributes, before the 1/n_t (or 1/c_t)
-// factor and the MIS weight: the unweighted f Le |cos| / p_t, and both pdfs per steradian.
+// One sample of one technique at a vertex, before its weight and its 1/n_t (or 1/c_t): the
+// unweighted f Le V |cos| / p_t and both techniques' pdfs per steradian of its direction.
 struct TechniqueSample {
   Rgb value{0.0f};
   float pdf_light = 0.0f, pdf_bsdf = 0.0f;
   bool delta = false;  // a delta light: only light sampling can produce it
-  bool valid = false;  // false: the sample carries nothing (missed, blocked, below the horizon)
+  bool valid = false;  // false: it carries nothing (missed, blocked, below the horizon)
 };
 
-// Direct light at the vertex h, seen along wo (unit, away from the surface); bsdf holds the smooth
+// Direct light at the vertex h seen along wo (unit, away from the surface); bsdf holds the smooth
 // lobes of h's material.
 class DirectLight {
  public:
-  // Where light samples are drawn from: the shadow ray's offset origin on wo's side. On an emitter
-  // (a point of a sphere light) rounding decides whether hit.p itself is inside or outside the
-  // sphere, and the wrong answer loses samples: the furnace reads 1.48 instead of 1.5 at K = 1.
+  // Where light samples are seen from: the shadow ray's robust origin on wo's side (on a sphere
+  // light, hit.p itself is inside or outside the sphere as rounding decides).
   static Vec3 light_origin(const SurfaceHit& h, const Vec3& wo) {
     return offset_ray_origin(h.hit.p, h.hit.p_error, h.hit.ng, wo);
   }
@@ -129,30 +105,27 @@ class DirectLight {
   DirectLight(const World& world, const Lights& lights, const MisOptions& options)
       : world_(world), lights_(lights), options_(options) {}
 
-  // One light sample (ch03): a light by the selection pmf, a point on it, one shadow ray.
+  // The light technique (ch03's estimator, common/light_sample_estimate.hpp), with p_B of its wi.
   TechniqueSample sample_light(const SurfaceHit& h, const Bsdf& bsdf, const Vec3& wo,
                                ThreadContext& ctx) const {
     TechniqueSample t;
     const float u_select = ctx.sampler.get_1d(SampleUse::LightSelect);
     const Vec2 u = ctx.sampler.get_2d(SampleUse::Light);
-    LightSample ls;
-    // n_x = 0: either side may be lit; Bsdf::eval is 0 across the geometric normal. The light is
-    // sampled as seen from the shadow ray's robust origin (light_origin), not from hit.p.
-    const Vec3 x = light_origin(h, wo);
-    if (lights_.empty() || !lights_.sample(x, Vec3(0.0f), u_select, u, &ls)) return t;
-    const Rgb f = bsdf.eval(wo, ls.wi);
-    if (max_component(f) <= 0.0f) return t;
-    ++ctx.rays;
-    if (world_.occluded(shadow_ray(h.hit, ls))) return t;
-    t.value = f * ls.L * (bsdf.abs_cos(ls.wi) / ls.pdf_sa);
-    t.pdf_light = ls.pdf_sa;
-    t.delta = ls.delta;
-    t.pdf_bsdf = ls.delta ? 0.0f : bsdf.pdf_sa(wo, ls.wi);
+    if (lights_.empty()) return t;
+    const LightSampleEstimate e =
+        estimate_light_sample(world_, lights_, h.hit, light_origin(h, wo), bsdf, wo, u_select, u);
+    ctx.rays += e.shadow_ray;
+    if (!e.visible) return t;
+    t.value = e.value;
+    t.pdf_light = e.light.pdf_sa;
+    t.delta = e.light.delta;
+    t.pdf_bsdf = e.light.delta ? 0.0f : e.pdf_bsdf;
     t.valid = true;
     return t;
   }
 
-  // One BSDF sample (ch04): a direction from the lobes, the ray traced, the emission it sees.
+  // The BSDF technique (ch04): a direction from the lobes, the ray traced, the emission it finds,
+  // with p_L of the emitter point it hit.
   TechniqueSample sample_bsdf(const SurfaceHit& h, const Bsdf& bsdf, const Vec3& wo,
                               ThreadContext& ctx) const {
     TechniqueSample t;
@@ -180,8 +153,8 @@ class DirectLight {
     return t;
   }
 
-  // The direct-light estimate of the chosen strategy: light only, BSDF only, multi-sample MIS or
-  // one-sample MIS (the header comment has the formulas).
+  // The estimate of the chosen strategy: one-sample MIS, or the multi-sample sum F above (which,
+  // with n_B = 0 or n_L = 0, is light or BSDF sampling alone).
   Rgb estimate(const SurfaceHit& h, const Bsdf& bsdf, const Vec3& wo, ThreadContext& ctx) const {
     const MisParams& p = options_.params;
     const int n_l = options_.n_light(), n_b = options_.n_bsdf();
@@ -223,52 +196,6 @@ class DirectLight {
   const World& world_;
   const Lights& lights_;
   MisOptions options_;
-};
-
-// The chapter's pixel sample: the camera ray, emission seen directly, direct light by the chosen
-// strategy at every vertex of the delta chain (mirrors and glass followed with weight 1).
-struct MisRadiance {
-  const World& world;
-  const Lights& lights;
-  CameraRays camera;  // a lens point and a shutter time where the scene calls for them
-  MisOptions options;
-  // Every sample through the pixel's centre (--film-position center): no pixel integral, so a
-  // pixel's variance is the direct-light estimator's alone (Veach's plates have lights and
-  // highlights smaller than a preview pixel, whose coverage noise would swamp the comparison).
-  bool pixel_center = false;
-
-  Rgb operator()(int px, int py, ThreadContext& ctx) const {
-    Sampler& s = ctx.sampler;
-    const Vec2 film =
-        pixel_center ? Vec2(px + 0.5f, py + 0.5f)
-                     : filter_film_position(FilterKind::Box, px, py, s.get_2d(SampleUse::Pixel));
-    return radiance(camera.ray(film, s), ctx);
-  }
-
-  Rgb radiance(Ray ray, ThreadContext& ctx) const {
-    const DirectLight direct(world, lights, options);
-    Rgb L(0.0f), throughput(1.0f);
-    for (int bounce = 0; bounce <= kMaxDeltaBounces; ++bounce) {
-      ++ctx.rays;
-      SurfaceHit hit;
-      if (!world.intersect(ray, &hit)) break;  // POV-Ray's default background: black
-      const Vec3 wo = -glm::normalize(ray.dir);
-      L += throughput * emitted_radiance(hit);
-      const Material& m = *hit.material;
-      const Bsdf smooth(smooth_lobes(m), hit.ns, hit.hit.ng);
-      if (smooth.has_non_delta()) L += throughput * direct.estimate(hit, smooth, wo, ctx);
-      if (!m.is_specular()) break;
-      const Bsdf delta(delta_lobes(m), hit.ns, hit.hit.ng);
-      BsdfSample bs;
-      const Vec2 u = ctx.sampler.get_2d(SampleUse::Bsdf);
-      const float u_lobe = ctx.sampler.get_1d(SampleUse::Bsdf);
-      if (!delta.sample(wo, u, u_lobe, Transport::Radiance, &bs)) break;
-      throughput *= bs.weight;
-      if (max_component(throughput) <= 0.0f) break;
-      ray = spawn_ray(hit.hit, bs.wi);
-    }
-    return L;
-  }
 };
 
 }  // namespace ris::ch07

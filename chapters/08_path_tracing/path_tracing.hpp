@@ -32,6 +32,7 @@
 #include "common/bsdf.hpp"
 #include "common/camera_sample.hpp"
 #include "common/filter.hpp"
+#include "common/path_throughput.hpp"
 #include "common/render.hpp"
 #include "common/sampler.hpp"
 #include "common/shapes/hit.hpp"
@@ -82,13 +83,9 @@ struct PathTracer {
       if (!bsdf.sample(wo, u, u_lobe, Transport::Radiance, &s)) break;
 
       // -- Throughput update: beta_{j+1} = beta_j f |cos| / pdf_sa (Veach 1997, 8.2)
-      // BEGIN EXERCISE throughput_update
-      // Task: multiply the throughput by the sample's weight (f |cos theta_i| / pdf_sa, or the
-      // delta lobe's reflectance over its choice probability) and stop the walk when it is zero.
-      // (A NaN weight is not stopped here: it reaches the film, which counts it.)
-      beta *= s.weight;
-      if (max_component(beta) <= 0.0f) break;
-      // END EXERCISE
+      // (the exercise: common/path_throughput.hpp; a NaN weight is not stopped here: it reaches
+      // the film, which counts it)
+      if (!update_throughput(s, &beta)) break;
       ray = spawn_ray(hit.hit, s.wi);
     }
     return L;

@@ -34,7 +34,9 @@
 #include "common/bsdf.hpp"
 #include "common/camera_sample.hpp"
 #include "common/filter.hpp"
+#include "common/light_sample_estimate.hpp"
 #include "common/lights.hpp"
+#include "common/path_throughput.hpp"
 #include "common/render.hpp"
 #include "common/sampler.hpp"
 #include "common/shapes/hit.hpp"
@@ -47,7 +49,8 @@ namespace ris::ch09 {
 inline constexpr int kDefaultMaxDepth = 32;  // no roulette: that is chapter 11's subject
 
 // The light-sampled estimate of the emitted light reflected at `hit` toward wo (one light sample,
-// one shadow ray): f(wo, wi) L |cos theta| V / pdf_sa. Counts the shadow ray in *rays.
+// one shadow ray): f(wo, wi) L |cos theta| V / pdf_sa, ch03's estimator
+// (common/light_sample_estimate.hpp). Counts the shadow ray in *rays.
 inline Rgb next_event(const World& world, const Lights& lights, const SurfaceHit& hit,
                       const Bsdf& bsdf, const Vec3& wo, Sampler& sampler, uint64_t* rays) {
   const float u_select = sampler.get_1d(SampleUse::LightSelect);
@@ -58,14 +61,10 @@ inline Rgb next_event(const World& world, const Lights& lights, const SurfaceHit
   // rounding (measured in the furnace: 1.5 % of solid-angle samples blocked, 3.4 % of area
   // samples lost).
   const Vec3 x = offset_ray_origin(hit.hit.p, hit.hit.p_error, hit.hit.ng, wo);
-  LightSample ls;
-  // n_x = 0: no horizon test here (Bsdf::eval is 0 for a wi on the other side than wo).
-  if (!lights.sample(x, Vec3(0.0f), u_select, u, &ls)) return Rgb(0.0f);
-  const Rgb f = bsdf.eval(wo, ls.wi);
-  if (max_component(f) <= 0.0f) return Rgb(0.0f);
-  ++*rays;
-  if (world.occluded(shadow_ray(hit.hit, x, wo, ls))) return Rgb(0.0f);
-  return f * ls.L * (bsdf.abs_cos(ls.wi) / ls.pdf_sa);
+  const LightSampleEstimate e =
+      estimate_light_sample(world, lights, hit.hit, x, bsdf, wo, u_select, u);
+  *rays += e.shadow_ray;
+  return e.value;
 }
 
 struct NextEventTracer {
@@ -115,8 +114,7 @@ struct NextEventTracer {
       if (!bsdf.sample(wo, u, u_lobe, Transport::Radiance, &s)) break;
 
       // -- Throughput update; the next emitter counts only after a delta lobe
-      beta *= s.weight;
-      if (max_component(beta) <= 0.0f) break;
+      if (!update_throughput(s, &beta)) break;
       count_emitted = s.delta;
       ray = spawn_ray(hit.hit, s.wi);
     }

@@ -43,8 +43,10 @@
 #include "common/camera_sample.hpp"
 #include "common/emission_weight.hpp"
 #include "common/filter.hpp"
+#include "common/light_sample_estimate.hpp"
 #include "common/lights.hpp"
 #include "common/mis.hpp"
+#include "common/path_throughput.hpp"
 #include "common/render.hpp"
 #include "common/sampler.hpp"
 #include "common/shapes/hit.hpp"
@@ -71,16 +73,13 @@ inline Rgb light_sample_mis(const World& world, const Lights& lights, const MisP
                             Sampler& sampler, uint64_t* rays) {
   const float u_select = sampler.get_1d(SampleUse::LightSelect);
   const Vec2 u = sampler.get_2d(SampleUse::Light);
-  LightSample ls;
-  // n_x = 0: no horizon test here (Bsdf::eval is 0 for a wi on the other side than wo).
-  if (!lights.sample(x, Vec3(0.0f), u_select, u, &ls)) return Rgb(0.0f);
-  float pdf_bsdf = 0.0f;  // the BSDF's pdf of wi, for the weight (one frame change for both)
-  const Rgb f = bsdf.eval(wo, ls.wi, &pdf_bsdf);
-  if (max_component(f) <= 0.0f) return Rgb(0.0f);
-  ++*rays;
-  if (world.occluded(shadow_ray(h.hit, x, wo, ls))) return Rgb(0.0f);
-  const float w = ls.delta ? 1.0f : mis_weight_2(mis, ls.pdf_sa, pdf_bsdf);
-  return f * ls.L * (bsdf.abs_cos(ls.wi) * w / ls.pdf_sa);
+  // ch03's light sample (common/light_sample_estimate.hpp), weighted against BSDF sampling.
+  const LightSampleEstimate e =
+      estimate_light_sample(world, lights, h.hit, x, bsdf, wo, u_select, u);
+  *rays += e.shadow_ray;
+  if (!e.visible) return Rgb(0.0f);
+  const float w = e.light.delta ? 1.0f : mis_weight_2(mis, e.light.pdf_sa, e.pdf_bsdf);
+  return e.value * w;
 }
 
 // One pixel sample: the camera ray (box filter; a lens sample only with an aperture, a time only
@@ -132,8 +131,7 @@ struct PathMis {
       if (!bsdf.sample(wo, u, u_lobe, Transport::Radiance, &bs)) break;
 
       // --- throughput update (its MIS weight is applied where the ray finds emission) ---
-      beta *= bs.weight;
-      if (max_component(beta) <= 0.0f) break;  // a NaN goes on, to be counted by the film
+      if (!update_throughput(bs, &beta)) break;  // a NaN goes on, to be counted by the film
       prev = PrevVertex{x, bs.pdf_sa, bs.delta};
       ray = extend_ray(hit.hit, x, wo, bs.wi);
     }

@@ -24,6 +24,8 @@
 #include <functional>
 
 #include "chapters/11_russian_roulette/efficiency_roulette.hpp"
+#include "common/light_sample_estimate.hpp"
+#include "common/path_throughput.hpp"
 #include "common/roulette.hpp"
 #include "common/bsdf.hpp"
 #include "common/camera_sample.hpp"
@@ -83,16 +85,12 @@ struct PathTracerRR {
                  Sampler& s, uint32_t* rays) const {
     const float u_select = s.get_1d(SampleUse::LightSelect);
     const Vec2 u = s.get_2d(SampleUse::Light);
-    LightSample ls;
-    // n_x = 0: two-sided surfaces (and glass) may be lit from either side; eval() says where.
-    if (!lights.sample(x, Vec3(0.0f), u_select, u, &ls)) return Rgb(0.0f);
-    float pdf_bsdf = 0.0f;  // the BSDF's pdf of wi, for the weight (one frame change for both)
-    const Rgb f = bsdf.eval(wo, ls.wi, &pdf_bsdf);
-    if (max_component(f) <= 0.0f) return Rgb(0.0f);
-    ++*rays;
-    if (world.occluded(shadow_ray(h.hit, x, wo, ls))) return Rgb(0.0f);
-    const float w = ls.delta ? 1.0f : mis_weight_2(mis, ls.pdf_sa, q_mis * pdf_bsdf);
-    return f * ls.L * (bsdf.abs_cos(ls.wi) / ls.pdf_sa * w);
+    const LightSampleEstimate e =
+        estimate_light_sample(world, lights, h.hit, x, bsdf, wo, u_select, u);
+    *rays += e.shadow_ray;
+    if (!e.visible) return Rgb(0.0f);
+    const float w = e.light.delta ? 1.0f : mis_weight_2(mis, e.light.pdf_sa, q_mis * e.pdf_bsdf);
+    return e.value * w;
   }
 
   // The path from `ray`. delta: this pixel's efficiency threshold; record: the pilot's decision
@@ -131,8 +129,7 @@ struct PathTracerRR {
       const Vec2 u = s.get_2d(SampleUse::Bsdf);
       const float u_lobe = s.get_1d(SampleUse::Bsdf);
       if (!bsdf.sample(wo, u, u_lobe, Transport::Radiance, &bs)) break;
-      beta *= bs.weight;
-      if (max_component(beta) <= 0.0f) break;  // (a NaN goes on, into L: the film counts it)
+      if (!update_throughput(bs, &beta)) break;  // (a NaN goes on, into L: the film counts it)
 
       // Russian roulette on the continuation (common/roulette.hpp).
       d.beta = max_component(beta);

@@ -24,6 +24,7 @@
 #include "common/camera.hpp"
 #include "common/camera_connection.hpp"
 #include "common/emission.hpp"
+#include "common/light_sample_estimate.hpp"
 #include "common/lights.hpp"
 #include "common/mis.hpp"
 #include "common/sampler.hpp"
@@ -206,14 +207,13 @@ struct Connections {
     if (!v.bsdf.has_non_delta() || lights.empty()) return c;
     const float u_select = s.get_1d(SampleUse::LightSelect);
     const Vec2 u = s.get_2d(SampleUse::Light);
-    LightSample ls;
-    // n_x = 0: no horizon test here (Bsdf::eval is 0 for a wi on the other side than wo).
-    if (!lights.sample(v.receiver, Vec3(0.0f), u_select, u, &ls)) return c;
-    const Rgb f = v.bsdf.eval(v.wo, ls.wi);
-    if (carries_nothing(f)) return c;
-    ++*rays;
-    if (world.occluded(shadow_ray(v.sh.hit, v.receiver, v.wo, ls))) return c;
-    c.value = v.beta * f * ls.L * (v.bsdf.abs_cos(ls.wi) / ls.pdf_sa);
+    // ch03's light sample (common/light_sample_estimate.hpp).
+    const LightSampleEstimate e =
+        estimate_light_sample(world, lights, v.sh.hit, v.receiver, v.bsdf, v.wo, u_select, u);
+    *rays += e.shadow_ray;
+    if (!e.visible) return c;
+    c.value = v.beta * e.value;
+    const LightSample& ls = e.light;
     const Vertex light = nee_vertex(lights, ls);
     c.weight =
         weight(&light, 1, z, t, connection_pdfs(lights, FilmPlane{}, &light, 1, z, t), ls.light, w);

@@ -31,6 +31,7 @@
 #include "common/emission.hpp"
 #include "common/lights.hpp"
 #include "common/math.hpp"
+#include "common/path_throughput.hpp"
 #include "common/roulette.hpp"
 #include "common/sampler.hpp"
 #include "common/shapes/hit.hpp"
@@ -219,8 +220,7 @@ struct Walks {
       const Vec2 u = s.get_2d(SampleUse::Bsdf);
       if (!v.bsdf.sample(v.wo, u, s.get_1d(SampleUse::Bsdf), Transport::Radiance, &bs)) break;
       v.delta = bs.delta;
-      beta *= bs.weight;
-      if (max_component(beta) <= 0.0f) break;
+      if (!update_throughput(bs, &beta)) break;
       // A non-finite throughput goes on, to be counted where it contributes.
       if (is_finite(beta) && !survive(count - 1, max_component(beta), v, s, &beta)) break;
       ray = extend_ray(h.hit, v.receiver, v.wo, bs.wi);
