@@ -24,12 +24,12 @@ import re
 from dataclasses import dataclass, field
 
 from exercise_course import student_readme
-from exercise_mutants import MUTANT_DIR
+from exercise_mutants import MUTANT_DIR, REPEATS_FILE
 from exercise_regions import BEGIN_RE, STDEXCEPT_RE, read_text, scan_source
 
 STATE_FILE = ".exercises-state.json"
 OLD_MANIFEST = ".exercises-manifest"
-LEFT_OUT = ("docs/exercises.md", MUTANT_DIR + "/")
+LEFT_OUT = ("docs/exercises.md", MUTANT_DIR + "/", REPEATS_FILE)
 
 
 def digest(data):

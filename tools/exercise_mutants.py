@@ -18,6 +18,9 @@ from dataclasses import dataclass
 from exercise_regions import read_text
 
 MUTANT_DIR = "tests/exercise_mutants"
+# The repeats of a solution outside its region that stay, with their reasons (exercise_leaks.py):
+# instructor material like the mutants, left out of the copy.
+REPEATS_FILE = "tests/exercise_repeats.txt"
 MIN_MUTANTS = 2
 
 

@@ -16,7 +16,8 @@ import tempfile
 from exercise_copy import STATE_FILE, copy_edits, instrument_text, strip_text, write_copy
 from exercise_course import (DECK_END, INSTRUCTOR_MARK, STUDENT_LIST_MARK, ctest_command_errors,
                              read_course, sync_docs, sync_readme, tag_errors)
-from exercise_mutants import apply_mutant, parse_mutants, read_mutants
+from exercise_leaks import leak_errors
+from exercise_mutants import REPEATS_FILE, apply_mutant, parse_mutants, read_mutants
 from exercise_regions import (TEST_CASE_RE, TestCase, chapters_in_tree, coverage_errors,
                               read_text, scan_source, scan_tests, scan_tree, tracked_files)
 
@@ -360,6 +361,49 @@ def student_work(c, root, out, files, s, t, course):
     c.expect(os.path.isfile(os.path.join(out, STATE_FILE)), "the copy records what it wrote")
 
 
+LEAK_REGION = """\
+inline float estimate(const Sample& s, float* beta) {
+  // BEGIN EXERCISE estimate
+  // Task: the weighted value.
+  const float value = s.f * s.cos_theta / s.pdf_sa;
+  *beta *= s.weight;
+  return value;
+  // END EXERCISE
+}
+"""
+
+
+def leaks(c):
+    """A region's solution lines found outside it in the copy: two of them together, or one long
+    line; one short formula alone, idioms and the region itself are not a leak; the list of the
+    repeats that stay silences one and goes stale when it matches nothing."""
+    def errors_of(sources):
+        with tempfile.TemporaryDirectory() as root:
+            write_tree(root, dict(sources, **{"chapters/01_x/est.hpp": LEAK_REGION}))
+            files = sorted(sources) + ["chapters/01_x/est.hpp"]
+            return leak_errors(root, files, scan_tree(root, files).regions)
+    c.expect(errors_of({}) == [], "the region alone: no leak")
+    copy = ("void g(const Sample& q, float* beta_) {\n  const float value = q.f;\n"
+            "  const float value = s.f * s.cos_theta /\n      s.pdf_sa;  // wrapped\n"
+            "  *beta_ *= s.weight;  // a member's '_'\n}\n")
+    found = errors_of({"common/g.cpp": copy})
+    c.expect(len(found) == 1 and "common/g.cpp:3" in found[0] and "region estimate" in found[0],
+             f"two solution lines together, wrapped and renamed: one leak: {found}")
+    c.expect(errors_of({"tests/test_g.cpp": copy}) == [], "the tests' oracles are not searched")
+    c.expect(errors_of({"common/h.cpp": "  *beta *= s.weight;\n  const float u = "
+                        "s.get_1d(SampleUse::Light);\n  for (int k = 0; k < n; ++k) {\n"}) == [],
+             "one short formula beside idioms: no leak")
+    c.expect(len(errors_of({"common/h.cpp": "  return 1;\n  *beta *= s.weight;\n  x();\n  y();\n"
+                            "  z();\n  w();\n  v();\n  const float value = s.f * s.cos_theta / "
+                            "s.pdf_sa;\n"})) == 0, "two solution lines farther apart than the window")
+    known = f"# repeats\ncommon/g.cpp | estimate | it stays | for a reason\n"
+    c.expect(errors_of({"common/g.cpp": copy, REPEATS_FILE: known}) == [], "a listed repeat")
+    stale = errors_of({REPEATS_FILE: known})
+    c.expect(len(stale) == 1 and "no longer repeated" in stale[0], f"a stale entry: {stale}")
+    bad = errors_of({REPEATS_FILE: "common/g.cpp | estimate\n"})
+    c.expect(len(bad) == 1 and "want 'path | region | why'" in bad[0], f"a malformed line: {bad}")
+
+
 def self_test():
     c = Checks()
     regions = regions_and_stub(c)
@@ -368,5 +412,6 @@ def self_test():
     mutant_files(c, regions)
     instrumented(c, regions)
     the_copy(c, regions, course)
+    leaks(c)
     print(f"exercises self-test: all {c.count} checks passed")
     return 0

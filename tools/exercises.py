@@ -10,6 +10,7 @@ catch. The parts:
   exercise_regions.py  regions and tests, read from the tree
   exercise_course.py   the order, and the lists generated from it (READMEs, decks)
   exercise_mutants.py  the wrong solutions
+  exercise_leaks.py    no solution outside its region: the copy is searched for a region's lines
   exercise_copy.py     writing the copy without losing a student's work
   exercise_expected.py the expected result of each chapter README's example command (--measure)
   exercise_checks.py   building the copy in variants: --check, --check-each, --check-alone,
@@ -39,6 +40,7 @@ import exercise_checks as checks  # noqa: E402
 from exercise_copy import copy_edits, write_copy  # noqa: E402
 from exercise_course import ctest_command_errors, read_course, sync_docs, tag_errors  # noqa: E402
 from exercise_expected import block_errors, measure  # noqa: E402
+from exercise_leaks import leak_errors  # noqa: E402
 from exercise_mutants import read_mutants  # noqa: E402
 from exercise_regions import (chapter_dir, chapters_in_tree, coverage_errors,  # noqa: E402
                               scan_tests, scan_tree, tracked_files)
@@ -121,6 +123,7 @@ def main(argv=None):
     errors = coverage_errors(scan.regions, tests, chapters_in_tree(files)) + course.errors + \
         mutant_errors + doc_problems + ctest_command_errors(root, files) + \
         block_errors(root, files, readmes) + tag_errors(course, tests) + \
+        leak_errors(root, files, scan.regions) + \
         [f"{p}: its generated exercise list is stale: run ./ris exercises --sync" for p in stale]
     for e in scan.errors + errors:
         print(f"error: {e}", file=sys.stderr)
