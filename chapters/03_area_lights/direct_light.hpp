@@ -7,8 +7,8 @@
 //     theta_x| dwi,
 // where y(wi) is the emitter point seen from x along wi (or nothing when something is in between:
 // the shadow). Estimated with N light samples (--light-samples N), each chosen by the Lights module
-// (common/lights.hpp) and each term computed by estimate_light_sample
-// (common/light_sample_estimate.hpp, the chapter's exercise; chapters 07-13 take their light
+// (common/lights/lights.hpp) and each term computed by estimate_light_sample
+// (common/lights/light_sample_estimate.hpp, the chapter's exercise; chapters 07-13 take their light
 // samples with it too):
 //     L ~ Le(x, wo) + 1/N sum_k  f(wo, wi_k) L_k |cos theta_k| V(x, y_k) / pdf_sa(wi_k),
 // where pdf_sa is the solid-angle density of the whole choice: a light picked by power or uniformly
@@ -36,15 +36,15 @@
 
 #include <cstdint>
 
-#include "common/bsdf.hpp"
-#include "common/camera_sample.hpp"
-#include "common/filter.hpp"
-#include "common/light_sample_estimate.hpp"
-#include "common/lights.hpp"
-#include "common/render.hpp"
+#include "common/bsdf/bsdf.hpp"
+#include "common/camera/camera_sample.hpp"
+#include "common/image/filter.hpp"
+#include "common/lights/light_sample_estimate.hpp"
+#include "common/lights/lights.hpp"
+#include "common/lights/surface_radiance.hpp"
+#include "common/run/render.hpp"
 #include "common/sampler.hpp"
 #include "common/shapes/hit.hpp"
-#include "common/surface_radiance.hpp"
 #include "common/world.hpp"
 
 namespace ris::ch03 {
@@ -63,7 +63,7 @@ inline Rgb direct_light(const World& world, const Lights& lights, const SurfaceH
   for (int k = 0; k < n_samples; ++k) {
     const float u_select = sampler.get_1d(SampleUse::LightSelect);
     const Vec2 u = sampler.get_2d(SampleUse::Light);
-    // One term f L |cos| V / pdf_sa of the sum (the exercise: common/light_sample_estimate.hpp).
+    // One term f L |cos| V / pdf_sa of the sum (the exercise: common/lights/light_sample_estimate.hpp).
     const LightSampleEstimate e =
         estimate_light_sample(world, lights, h.hit, x, bsdf, wo, u_select, u);
     *rays += e.shadow_ray;
@@ -73,7 +73,7 @@ inline Rgb direct_light(const World& world, const Lights& lights, const SurfaceH
 }
 
 // One pixel sample: a camera ray through a film position drawn from the pixel filter (box unless
-// told; filter importance sampling, common/filter.hpp), its first hit, emission seen directly plus
+// told; filter importance sampling, common/image/filter.hpp), its first hit, emission seen directly plus
 // direct light.
 struct DirectLighting {
   const World& world;

@@ -19,7 +19,7 @@
 //     F = sum_{k<n_L} w_L(wi_k) f Le V |cos| / (n_L p_L(wi_k))
 //       + sum_{j<n_B} w_B(wi_j) f Le V |cos| / (n_B p_B(wi_j)),
 // unbiased when w_L + w_B = 1 wherever f Le != 0 and w_t = 0 where p_t = 0 (9.2.1). The weights
-// are a posteriori, heuristics of q_t = n_t p_t(wi) (common/mis.hpp, computed on ratios so that a
+// are a posteriori, heuristics of q_t = n_t p_t(wi) (common/mis/mis.hpp, computed on ratios so that a
 // pdf of 0 or 1e30 gives a finite weight):
 //   balance (slide 5)  w_t = q_t / (q_L + q_B)
 //   power   (slide 6)  w_t = q_t^beta / (q_L^beta + q_B^beta)            (--beta, default 2)
@@ -39,14 +39,14 @@
 // pixel sample, the delta chain, DirectLight::estimate at each of its vertices).
 #pragma once
 
-#include "common/bsdf.hpp"
-#include "common/light_sample_estimate.hpp"
-#include "common/lights.hpp"
-#include "common/mis.hpp"
-#include "common/render.hpp"
+#include "common/bsdf/bsdf.hpp"
+#include "common/lights/light_sample_estimate.hpp"
+#include "common/lights/lights.hpp"
+#include "common/lights/surface_radiance.hpp"
+#include "common/mis/mis.hpp"
+#include "common/run/render.hpp"
 #include "common/sampler.hpp"
 #include "common/shapes/hit.hpp"
-#include "common/surface_radiance.hpp"
 #include "common/world.hpp"
 
 namespace ris::ch07 {
@@ -105,7 +105,7 @@ class DirectLight {
   DirectLight(const World& world, const Lights& lights, const MisOptions& options)
       : world_(world), lights_(lights), options_(options) {}
 
-  // The light technique (ch03's estimator, common/light_sample_estimate.hpp), with p_B of its wi.
+  // The light technique (ch03's estimator, common/lights/light_sample_estimate.hpp), with p_B of its wi.
   TechniqueSample sample_light(const SurfaceHit& h, const Bsdf& bsdf, const Vec3& wo,
                                ThreadContext& ctx) const {
     TechniqueSample t;

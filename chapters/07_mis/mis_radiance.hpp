@@ -5,13 +5,13 @@
 #pragma once
 
 #include "chapters/07_mis/mis_direct.hpp"
-#include "common/bsdf.hpp"
-#include "common/camera_sample.hpp"
-#include "common/filter.hpp"
-#include "common/render.hpp"
+#include "common/bsdf/bsdf.hpp"
+#include "common/camera/camera_sample.hpp"
+#include "common/image/filter.hpp"
+#include "common/lights/surface_radiance.hpp"
+#include "common/run/render.hpp"
 #include "common/sampler.hpp"
 #include "common/shapes/hit.hpp"
-#include "common/surface_radiance.hpp"
 #include "common/world.hpp"
 
 namespace ris::ch07 {

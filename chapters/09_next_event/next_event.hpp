@@ -31,17 +31,17 @@
 // § A.5).
 #pragma once
 
-#include "common/bsdf.hpp"
-#include "common/camera_sample.hpp"
-#include "common/filter.hpp"
-#include "common/light_sample_estimate.hpp"
-#include "common/lights.hpp"
-#include "common/path_throughput.hpp"
-#include "common/render.hpp"
+#include "common/bsdf/bsdf.hpp"
+#include "common/bsdf/path_throughput.hpp"
+#include "common/camera/camera_sample.hpp"
+#include "common/image/filter.hpp"
+#include "common/lights/light_sample_estimate.hpp"
+#include "common/lights/lights.hpp"
+#include "common/lights/surface_radiance.hpp"
+#include "common/run/render.hpp"
 #include "common/sampler.hpp"
 #include "common/shapes/hit.hpp"
 #include "common/shapes/offset.hpp"
-#include "common/surface_radiance.hpp"
 #include "common/world.hpp"
 
 namespace ris::ch09 {
@@ -50,7 +50,7 @@ inline constexpr int kDefaultMaxDepth = 32;  // no roulette: that is chapter 11'
 
 // The light-sampled estimate of the emitted light reflected at `hit` toward wo (one light sample,
 // one shadow ray): f(wo, wi) L |cos theta| V / pdf_sa, ch03's estimator
-// (common/light_sample_estimate.hpp). Counts the shadow ray in *rays.
+// (common/lights/light_sample_estimate.hpp). Counts the shadow ray in *rays.
 inline Rgb next_event(const World& world, const Lights& lights, const SurfaceHit& hit,
                       const Bsdf& bsdf, const Vec3& wo, Sampler& sampler, uint64_t* rays) {
   const float u_select = sampler.get_1d(SampleUse::LightSelect);
@@ -74,7 +74,7 @@ struct NextEventTracer {
   int max_depth = kDefaultMaxDepth;  // K: at most K scattering events
 
   // One pixel sample: the camera ray through a film position drawn from the box filter (filter
-  // importance sampling, common/filter.hpp), a lens point only with an aperture, a time only when
+  // importance sampling, common/image/filter.hpp), a lens point only with an aperture, a time only when
   // something moves (DESIGN.md promise 3).
   Rgb operator()(int px, int py, ThreadContext& ctx) const {
     Sampler& s = ctx.sampler;

@@ -21,12 +21,12 @@
 
 #include "chapters/13_bidirectional/strategy_weight.hpp"
 #include "chapters/13_bidirectional/subpaths.hpp"
-#include "common/camera.hpp"
-#include "common/camera_connection.hpp"
-#include "common/emission.hpp"
-#include "common/light_sample_estimate.hpp"
-#include "common/lights.hpp"
-#include "common/mis.hpp"
+#include "common/camera/camera.hpp"
+#include "common/camera/camera_connection.hpp"
+#include "common/lights/emission.hpp"
+#include "common/lights/light_sample_estimate.hpp"
+#include "common/lights/lights.hpp"
+#include "common/mis/mis.hpp"
 #include "common/sampler.hpp"
 #include "common/shapes/hit.hpp"
 #include "common/world.hpp"
@@ -207,7 +207,7 @@ struct Connections {
     if (!v.bsdf.has_non_delta() || lights.empty()) return c;
     const float u_select = s.get_1d(SampleUse::LightSelect);
     const Vec2 u = s.get_2d(SampleUse::Light);
-    // ch03's light sample (common/light_sample_estimate.hpp).
+    // ch03's light sample (common/lights/light_sample_estimate.hpp).
     const LightSampleEstimate e =
         estimate_light_sample(world, lights, v.sh.hit, v.receiver, v.bsdf, v.wo, u_select, u);
     *rays += e.shadow_ray;
