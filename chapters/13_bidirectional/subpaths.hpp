@@ -27,6 +27,7 @@
 #include <cstdint>
 
 #include "common/bsdf/bsdf.hpp"
+#include "common/bsdf/path_throughput.hpp"
 #include "common/camera/camera.hpp"
 #include "common/lights/emission.hpp"
 #include "common/lights/lights.hpp"
@@ -220,8 +221,7 @@ struct Walks {
       const Vec2 u = s.get_2d(SampleUse::Bsdf);
       if (!v.bsdf.sample(v.wo, u, s.get_1d(SampleUse::Bsdf), Transport::Radiance, &bs)) break;
       v.delta = bs.delta;
-      beta *= bs.weight;
-      if (max_component(beta) <= 0.0f) break;
+      if (!update_throughput(bs, &beta)) break;
       // A non-finite throughput goes on, to be counted where it contributes.
       if (is_finite(beta) && !survive(count - 1, max_component(beta), v, s, &beta)) break;
       ray = extend_ray(h.hit, v.receiver, v.wo, bs.wi);
