@@ -11,7 +11,7 @@
 namespace ris {
 namespace {
 
-constexpr int kKinds = 7;  // the kinds of ShapeRef::Kind
+constexpr int kKinds = 8;  // the kinds of ShapeRef::Kind
 
 int kind_index(ShapeRef::Kind k) { return static_cast<int>(k); }
 
@@ -85,7 +85,7 @@ std::optional<std::vector<Triangle>> polygon_fan(const ScenePolygon& p) {
 
 // Counts of degenerate input, reported once per kind.
 struct Degenerate {
-  int triangles = 0, spheres = 0, discs = 0, boxes = 0, cones = 0, planes = 0, normals = 0;
+  int triangles = 0, spheres = 0, discs = 0, boxes = 0, cones = 0, tori = 0, planes = 0, normals = 0;
 };
 
 }  // namespace
@@ -118,7 +118,7 @@ World::World(const Scene& scene, int threads) : scene_(&scene) {
     for (const auto& shape : list) any_no_shadow = any_no_shadow || shape.no_shadow;
   };
   note(scene.spheres), note(scene.triangles), note(scene.boxes), note(scene.discs);
-  note(scene.polygons), note(scene.cones), note(scene.planes);
+  note(scene.polygons), note(scene.cones), note(scene.tori), note(scene.planes);
   Degenerate bad;
   // A shape goes into the lists as a ShapePrimitive placed by its motion, its transform, or
   // nothing.
@@ -243,6 +243,12 @@ World::World(const Scene& scene, int threads) : scene_(&scene) {
                !std::isfinite(g.cap_radius) || !(std::max(g.base_radius, g.cap_radius) > 0.0f);
       },
       &bad.cones, stays_analytic);
+  add_analytic(
+      scene.tori, ShapeRef::Kind::Torus, "torus",
+      [](const Torus& g) {
+        return !std::isfinite(g.major) || !std::isfinite(g.minor) || !(g.minor > 0.0f) || !(g.major >= 0.0f);
+      },
+      &bad.tori, stays_analytic);
   std::vector<std::pair<int, ScenePlane>> moving;
   for (size_t i = 0; i < scene.planes.size(); ++i) {
     const ScenePlane& p = scene.planes[i];
@@ -284,6 +290,7 @@ World::World(const Scene& scene, int threads) : scene_(&scene) {
   emitter_index[kind_index(ShapeRef::Kind::Polygon)].assign(scene.polygons.size(), -1);
   emitter_index[kind_index(ShapeRef::Kind::Cone)].assign(scene.cones.size(), -1);
   emitter_index[kind_index(ShapeRef::Kind::Plane)].assign(scene.planes.size(), -1);
+  emitter_index[kind_index(ShapeRef::Kind::Torus)].assign(scene.tori.size(), -1);
   for (size_t e = 0; e < scene.emitters.size(); ++e) {
     ShapeRef r = scene.emitters[e];
     int k = kind_index(r.kind);
@@ -315,6 +322,7 @@ World::World(const Scene& scene, int threads) : scene_(&scene) {
   warn(bad.boxes, "box(es) of zero area or non-finite corners left out");
   warn(bad.discs, "disc(s) of zero area or a bad normal left out");
   warn(bad.cones, "cone(s) or cylinder(s) of zero length or radius left out");
+  warn(bad.tori, "tori with a non-positive or non-finite radius left out");
   warn(bad.planes, "plane(s) with a zero or non-finite normal left out");
   warn(bad.normals,
        "triangle(s) with a zero or non-finite mesh normal: shaded with the geometric normal");
@@ -335,6 +343,8 @@ const ShapeBase& shape_base(const Scene& s, ShapeRef ref) {
       return s.polygons[ref.index];
     case ShapeRef::Kind::Cone:
       return s.cones[ref.index];
+    case ShapeRef::Kind::Torus:
+      return s.tori[ref.index];
     case ShapeRef::Kind::Plane:
       break;
   }

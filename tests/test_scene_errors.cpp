@@ -36,7 +36,10 @@ TEST_CASE("every number must be finite", "[unit]") {
 TEST_CASE("unknown keywords and unsupported constructs are named", "[unit]") {
   check_error("foo { }", "undeclared identifier 'foo'", 1, 1);
   check_error("\n  difference { box { 0, 1 } mesh { triangle { 0, x, y } } }", "has no inside", 2, 29);
-  check_error("torus { 1, 0.2 }", "torus", 1, 1);
+  check_error("quartic { <1, 0, 0> }", "quartic", 1, 1);
+  check_error("torus { 1, 0 }", "minor radius must be positive", 1, 12);
+  check_error("torus { -1, 0.5 }", "major radius must not be negative", 1, 9);
+  check_error("torus { 1, 0.2 pigment { rgb 1 } finish { emission 1 } }", "emitting torus", 1, 1);
   check_error("cylinder { 0, 0, 1 }", "the same point", 1, 1);
   check_error("cylinder { 0, y, 0 }", "radius must be positive", 1, 18);
   check_error("cone { 0, 0, y, 0 }", "positive radius at one end", 1, 1);

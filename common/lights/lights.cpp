@@ -17,6 +17,7 @@ const char* kind_name(ShapeRef::Kind k) {
     case ShapeRef::Kind::Polygon: return "polygon";
     case ShapeRef::Kind::Cone: return "cone";
     case ShapeRef::Kind::Plane: return "plane";
+    case ShapeRef::Kind::Torus: return "torus";
   }
   return "shape";
 }
@@ -36,6 +37,7 @@ const ShapeBase& base_of(const Scene& scene, const ShapeRef& ref) {
     case ShapeRef::Kind::Polygon: return scene.polygons.at(i);
     case ShapeRef::Kind::Cone: return scene.cones.at(i);
     case ShapeRef::Kind::Plane: return scene.planes.at(i);
+    case ShapeRef::Kind::Torus: return scene.tori.at(i);
   }
   throw std::invalid_argument("unknown emitter kind");
 }
@@ -192,6 +194,7 @@ Lights::Lights(const Scene& scene, LightSamplingMode mode, LightSelection select
         l.area = l.polygon.area();
         break;
       case ShapeRef::Kind::Cone: unsupported(ref, "a cone or cylinder does not emit");
+      case ShapeRef::Kind::Torus: unsupported(ref, "a torus does not emit");
       case ShapeRef::Kind::Plane: break;
     }
     size_t before = lights_.size();

@@ -40,6 +40,10 @@ std::optional<Solid> Flattener::solid_of(const NodePtr& n, Chain chain) const {
       s.cone = Cone{f3(n->points[0]), f3(n->points[1]), narrow(n->a, "the base radius"), narrow(n->b, "the cap radius"),
                     n->open};
       break;
+    case Node::Kind::Torus:
+      leaf(Solid::Kind::Torus);
+      s.torus = Torus{narrow(n->a, "the torus major radius"), narrow(n->b, "the torus minor radius")};
+      break;
     case Node::Kind::Plane:
       leaf(Solid::Kind::Plane);
       s.plane = Plane{f3(glm::normalize(n->points[0])), narrow(n->a, "the plane offset")};
@@ -59,7 +63,7 @@ std::optional<Solid> Flattener::solid_of(const NodePtr& n, Chain chain) const {
     default:
       throw SceneError(n->pos, "a " + n->keyword +
                                    " has no inside: it cannot be an operand of intersection, difference or merge "
-                                   "(sphere, box, cylinder, cone, plane and CSG of them can)");
+                                   "(sphere, box, cylinder, cone, torus, plane and CSG of them can)");
   }
   return s;
 }

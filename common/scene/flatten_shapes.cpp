@@ -147,6 +147,22 @@ void Flattener::shape(const Node& n, const Chain& chain, int material, bool no_s
       s_.cones.push_back(c);
       return;
     }
+    case Node::Kind::Torus: {
+      if (s_.materials[material].is_emitter())
+        throw SceneError(n.pos, "an emitting torus is outside the ris subset (no light sampling for it)");
+      DMat4 m;
+      SceneTorus t;
+      static_cast<ShapeBase&>(t) = base;
+      t.geom = Torus{narrow(n.a, "the torus major radius"), narrow(n.b, "the torus minor radius")};
+      const DVec3 h(n.a + n.b, n.b, n.a + n.b);
+      if (moves(chain, identity, m))
+        t.motion = chain_motion(chain);
+      else
+        t.set_xform(xform_of(m));
+      record(m, -h, h);
+      s_.tori.push_back(t);
+      return;
+    }
     case Node::Kind::Polygon: polygon(n, chain, base); return;
     default: triangles(n, chain, base); return;
   }

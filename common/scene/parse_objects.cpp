@@ -28,7 +28,6 @@ std::uint64_t shape_count(const Node& n) {
 
 const char* unsupported_object(const std::string& w) {
   static const std::map<std::string, const char*> k = {
-      {"torus", "the torus object is outside the ris subset"},
       {"isosurface", "isosurfaces are outside the ris subset"},
       {"parametric", "parametric surfaces are outside the ris subset"},
       {"blob", "blobs are outside the ris subset"},
@@ -454,6 +453,8 @@ NodePtr Parser::parse_object() {
     }
     if (!(std::max(n->a, n->b) > 0.0)) fail(kw.pos, "a cone needs a positive radius at one end at least");
     if (n->points[0] == n->points[1]) fail(kw.pos, "the base and cap points of a " + w + " are the same point");
+  } else if (w == "torus") {
+    parse_torus_body(*n);
   } else if (w == "triangle" || w == "smooth_triangle") {
     bool smooth = w == "smooth_triangle";
     n->kind = smooth ? Node::Kind::SmoothTriangle : Node::Kind::Triangle;

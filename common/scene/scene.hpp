@@ -96,6 +96,10 @@ struct SceneDisc : ShapeBase {
 struct SceneCone : ShapeBase {
   Cone geom;
 };
+// POV-Ray torus (common/shapes/torus.hpp), in its own space, never an emitter.
+struct SceneTorus : ShapeBase {
+  Torus geom;
+};
 // POV-Ray polygon: loops in one plane, filled by the even-odd rule (geom), and the loops as parsed.
 struct ScenePolygon : ShapeBase {
   Polygon geom;
@@ -161,7 +165,7 @@ struct ScenePointLight {
 
 // Which kind of shape, and which one: how a list of emitters points into the shape lists.
 struct ShapeRef {
-  enum class Kind { Sphere, Triangle, Box, Disc, Polygon, Cone, Plane };
+  enum class Kind { Sphere, Triangle, Box, Disc, Polygon, Cone, Torus, Plane };  // Plane last (Lights)
   Kind kind = Kind::Sphere;
   int index = 0;
 };
@@ -192,6 +196,7 @@ struct Scene {
   std::vector<SceneDisc> discs;
   std::vector<ScenePolygon> polygons;
   std::vector<SceneCone> cones;
+  std::vector<SceneTorus> tori;
   std::vector<ScenePlane> planes;
   // Object to world at shutter time t in [0, 1], re-evaluating the SDL expressions with clock = t
   // (ris::Motion of common/shapes/primitive.hpp). It may throw SceneError if an expression fails

@@ -120,7 +120,7 @@ using NodePtr = std::shared_ptr<const Node>;
 
 struct Node {
   enum class Kind {
-    Sphere, Box, Plane, Disc, Triangle, SmoothTriangle, Polygon, Mesh, Cone,  // shapes (Cone: cone, cylinder)
+    Sphere, Box, Plane, Disc, Triangle, SmoothTriangle, Polygon, Mesh, Cone, Torus,  // shapes (Cone: cone, cylinder)
     Union, Reference, Light,                                             // structure
     Intersection, Difference, Merge,                                     // CSG (common/shapes/csg.hpp)
     RectLight, SphereLight, PointLight,                                  // ris.inc, native
@@ -135,7 +135,7 @@ struct Node {
                                // RectLight centre, edge1, edge2; SphereLight centre; PointLight position
   std::vector<DVec3> normals;  // smooth_triangle normals; mesh normals
   double a = 0.0, b = 0.0;     // plane offset; disc radius, hole radius; SphereLight radius;
-                               // cone base and cap radius (points: base, cap)
+                               // cone base and cap radius (points: base, cap); torus major, minor radius
   bool open = false;           // cone, cylinder: without end discs
   Color5 color{};              // ris.inc light radiance / intensity
   std::vector<MeshFace> faces;
