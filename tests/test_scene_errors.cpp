@@ -145,7 +145,7 @@ TEST_CASE("only transforms sphere placement and the camera may use clock", "[uni
   check_error("sphere { 0, 1 scale <1, 0, 1> }", "scale by 0", 1, 15);
   check_error("sphere { 0, -1 }", "radius must be a positive", 1, 1);
   check_error("camera { location 0 look_at 0 }", "look_at is the camera location", 1, 21);
-  check_error("camera { location <0, 5, 0> look_at 0 }", "parallel to sky", 1, 29);
+  check_error("camera { location <0, 5, 0> right 0 look_at 0 }", "parallel to sky and right is a zero vector", 1, 37);
   check_error("#include \"ris.inc\"\nRectLight(0, x, 2*x, 1)", "parallel", 2, 1);
 }
 

@@ -1,7 +1,8 @@
 // The camera basis against POV-Ray itself: POV-Ray renders a tiny emissive marker through a camera
 // and the marker's image centroid must be where our CameraDesc projects the marker's centre
 // (dir = D + (u/W - 0.5) R + (0.5 - v/H) U, docs/povray-semantics.md § 5). Covers look_at, angle,
-// sky, a negative (left-handed) right, up length, camera transforms and the orthographic camera.
+// sky, a view direction parallel to sky, a negative (left-handed) right, up length, camera
+// transforms and the orthographic camera.
 // The tolerance is half a pixel: one sample per pixel centre (-A) quantises a ~3 pixel wide disc.
 #include <catch2/catch.hpp>
 
@@ -91,6 +92,11 @@ TEST_CASE("camera basis matches POV-Ray renders", "[povray]") {
   check_against_povray("transformed", "camera { location <0, 0, -5> look_at 0 angle 45 rotate <10, 30, 0> translate <1, 0, 0> }",
                        Vec3(0.2f, -0.4f, 0.5f));
   check_against_povray("default", "camera { location <0.3, 0.2, -3> }", Vec3(0.5f, 0.4f, 0.0f));
+  // Looking straight down the sky: POV-Ray keeps the given right and takes up = direction x right.
+  check_against_povray("parallel_to_sky", "camera { location <0, 5, 0> right x*image_width/image_height look_at 0 angle 50 }",
+                       Vec3(0.8f, 0.0f, 0.5f));
   check_against_povray("orthographic", "camera { orthographic location <0, 0, -5> right 4*x up 3*y look_at 0 }",
                        Vec3(-0.9f, 0.7f, 0.2f));
+  check_against_povray("orthographic_angle", "camera { orthographic location <1, 2, -5> look_at <0, 0.5, 0> angle 40 }",
+                       Vec3(0.7f, 0.9f, 0.1f));
 }

@@ -49,10 +49,11 @@ CameraDesc build(const CameraSpec& spec, double t, std::vector<std::string>* war
   }
   if (glm::length(direction) == 0.0) throw SceneError(spec.pos, "camera direction is a zero vector");
   if (angle) {
-    if (spec.orthographic)
-      throw SceneError(angle_item->pos, "`angle` with an orthographic camera is not supported (give right and up)");
+    if (spec.orthographic && !look_at)
+      throw SceneError(angle_item->pos, "`angle` with an orthographic camera needs look_at in ris (or give right and up)");
     if (!(*angle > 0.0 && *angle < 180.0)) throw SceneError(angle_item->pos, "camera angle must be in (0, 180) degrees");
-    direction = glm::normalize(direction) * (glm::length(right) / (2.0 * std::tan(*angle * 3.14159265358979323846 / 360.0)));
+    if (!spec.orthographic)
+      direction = glm::normalize(direction) * (glm::length(right) / (2.0 * std::tan(*angle * 3.14159265358979323846 / 360.0)));
   }
   if (look_at) {
     double handedness = glm::dot(glm::cross(up, direction), right);
@@ -61,7 +62,16 @@ CameraDesc build(const CameraSpec& spec, double t, std::vector<std::string>* war
     if (glm::length(d) == 0.0) throw SceneError(look_at_item->pos, "look_at is the camera location");
     d = glm::normalize(d);
     DVec3 r = glm::cross(sky, d);
-    if (glm::length(r) == 0.0) throw SceneError(look_at_item->pos, "the view direction is parallel to sky");
+    // POV-Ray 3.7 (Parse_Camera) keeps the given or default right when the view direction is
+    // parallel to sky, with a warning, and builds up from it: up = direction x right.
+    if (!(glm::length(r) > 1e-10 * glm::length(sky))) {
+      if (!(rl > 0.0))
+        throw SceneError(look_at_item->pos, "the view direction is parallel to sky and right is a zero vector");
+      if (warnings)
+        warnings->push_back("the view direction is parallel to sky: the given (or default) right vector is kept, "
+                            "as in POV-Ray");
+      r = right;
+    }
     r = glm::normalize(r);
     DVec3 u = glm::cross(d, r);
     direction = d * dl;
@@ -71,6 +81,14 @@ CameraDesc build(const CameraSpec& spec, double t, std::vector<std::string>* war
                           "sign(dot(cross(up, direction), right)) is 0 and right is flipped, as in POV-Ray: "
                           "the image is mirrored (give an up that is not parallel to direction)");
     up = u * ul;
+  }
+  if (angle && spec.orthographic) {
+    // POV-Ray 3.7 (measured): the orthographic image is as wide as the perspective view of that
+    // angle at the look_at point, 2 |look_at - location| tan(angle / 2); up keeps its ratio to right.
+    const double width = 2.0 * glm::length(*look_at - location) * std::tan(*angle * 3.14159265358979323846 / 360.0);
+    const double k = width / glm::length(right);
+    right *= k;
+    up *= k;
   }
   double focal = focal_point ? glm::length(*focal_point - location) : glm::length(direction);
   DMat4 m = compose(spec.transforms, t);
