@@ -40,6 +40,8 @@ TEST_CASE("unknown keywords and unsupported constructs are named", "[unit]") {
   check_error("torus { 1, 0 }", "minor radius must be positive", 1, 12);
   check_error("torus { -1, 0.5 }", "major radius must not be negative", 1, 9);
   check_error("torus { 1, 0.2 pigment { rgb 1 } finish { emission 1 } }", "emitting torus", 1, 1);
+  check_error("superellipsoid { <0, 1> }", "exponents <e, n> must lie in", 1, 18);
+  check_error("intersection { box { 0, 1 } superellipsoid { <1, 1> } }", "has no inside", 1, 29);
   check_error("cylinder { 0, 0, 1 }", "the same point", 1, 1);
   check_error("cylinder { 0, y, 0 }", "radius must be positive", 1, 18);
   check_error("cone { 0, 0, y, 0 }", "positive radius at one end", 1, 1);

@@ -35,7 +35,6 @@ const char* unsupported_object(const std::string& w) {
       {"lathe", "lathe is outside the ris subset"},
       {"prism", "prism is outside the ris subset"},
       {"sor", "sor is outside the ris subset"},
-      {"superellipsoid", "superellipsoid is outside the ris subset"},
       {"sphere_sweep", "sphere_sweep is outside the ris subset"},
       {"quadric", "quadric is outside the ris subset"},
       {"quartic", "quartic is outside the ris subset"},
@@ -455,6 +454,8 @@ NodePtr Parser::parse_object() {
     if (n->points[0] == n->points[1]) fail(kw.pos, "the base and cap points of a " + w + " are the same point");
   } else if (w == "torus") {
     parse_torus_body(*n);
+  } else if (w == "superellipsoid") {
+    parse_superellipsoid_body(*n);
   } else if (w == "triangle" || w == "smooth_triangle") {
     bool smooth = w == "smooth_triangle";
     n->kind = smooth ? Node::Kind::SmoothTriangle : Node::Kind::Triangle;
