@@ -1,11 +1,11 @@
 // poly_roots: the real roots of a polynomial of degree up to 4 in an interval, for the surfaces whose
 // ray equation is a quartic (torus). Root isolation by the derivative (Yuksel, "High-Performance
-// Polynomial Root Finding for Graphics", HPG 2022): the roots of p' split [lo, hi] into pieces on
-// which p is monotone, so each piece holds at most one root, found where p changes sign by Newton's
-// method kept inside the bracket (bisection when a step leaves it). A double root (a ray tangent to
-// the surface) is a root of p' where |p| is within p's error bound (its rounding, and the error of
-// the coefficients when the caller knows it): it is reported once. All in double; no tolerance
-// depends on the scale of the coefficients.
+// Polynomial Root Finding for Graphics", HPG 2022; docs/analytic-oracles.md § D.13): the roots of
+// p' split [lo, hi] into pieces on which p is monotone, so each piece holds at most one root, found
+// where p changes sign by Newton's method kept inside the bracket (bisection when a step leaves
+// it). A double root (a ray tangent to the surface) is a root of p' where |p| is within p's error
+// bound (its rounding, and the error of the coefficients when the caller knows it): it is
+// reported once. All in double; no tolerance depends on the scale of the coefficients.
 #pragma once
 
 namespace ris {

@@ -1,8 +1,8 @@
 // superellipsoid: POV-Ray's superellipsoid { <e, n> }, the surface
 //   (|x|^(2/e) + |y|^(2/e))^(e/n) + |z|^(2/n) = 1
-// (Barr's superquadric, "Superquadrics and Angle-Preserving Transformations", IEEE CG&A 1981),
-// tessellated into triangles at load: its ray equation has no closed form and POV-Ray itself
-// searches it numerically. The vertices lie on the surface at a grid of the parametric angles,
+// (Barr's superquadric, IEEE CG&A 1981; docs/analytic-oracles.md § D.14), tessellated into
+// triangles at load: its ray equation has no closed form and POV-Ray itself searches it
+// numerically. The vertices lie on the surface at a grid of the parametric angles,
 //   x = c(v)^n c(u)^e, y = c(v)^n s(u)^e, z = s(v)^n  (signed powers),
 // each with the surface's own normal (Barr's dual form, exponents 2 - e and 2 - n) as its shading
 // normal. The tessellation error (the largest distance of a triangle from the surface, measured by
