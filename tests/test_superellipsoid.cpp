@@ -4,10 +4,9 @@
 // half-size at the triangles' centroids, measured along the ray from the centre, for exponents
 // from 0.1 to 3).
 #include <catch2/catch.hpp>
+#include <cmath>
 
 #include "common/shapes/superellipsoid.hpp"
-
-#include <cmath>
 
 using namespace ris;
 
@@ -45,7 +44,8 @@ TEST_CASE("a superellipsoid's mesh lies on its surface and faces outward", "[uni
       const SuperellipsoidMesh m = tessellate_superellipsoid(e, n);
       double worst_vertex = 0.0, worst_face = 0.0;
       int inward = 0;
-      for (const DVec3& p : m.points) worst_vertex = std::max(worst_vertex, std::abs(superellipsoid_value(e, n, p)));
+      for (const DVec3& p : m.points)
+        worst_vertex = std::max(worst_vertex, std::abs(superellipsoid_value(e, n, p)));
       for (const auto& f : m.faces) {
         const DVec3 a = m.points[f[0]], b = m.points[f[1]], c = m.points[f[2]];
         const DVec3 centroid = (a + b + c) / 3.0;

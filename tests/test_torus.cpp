@@ -3,16 +3,15 @@
 // (hits and normals of rays along the axes, the tangent ray of the tube's top) from 1e-5 to 1e5
 // units, the nearest hit checked against an independent march of the inside test, and robust
 // offsets (a ray leaving the outer equator outward never finds the torus again).
+#include <algorithm>
 #include <catch2/catch.hpp>
+#include <cmath>
+#include <vector>
 
 #include "common/rng.hpp"
 #include "common/shapes/poly_roots.hpp"
 #include "common/shapes/primitive.hpp"
 #include "common/shapes/torus.hpp"
-
-#include <algorithm>
-#include <cmath>
-#include <vector>
 
 using namespace ris;
 
@@ -137,7 +136,8 @@ TEST_CASE("a torus is hit at the closed-form distances and normals from 1e-5 to 
     CHECK(h.t == Approx(2.0f * s).epsilon(1e-3));
     CHECK(h.ng.y == Approx(1.0f).margin(1e-3));
     // The bound: tmax before the hit.
-    CHECK_FALSE(tor.intersect(Ray{s * Vec3(-4.0f, 0.0f, 0.0f), Vec3(1.0f, 0.0f, 0.0f)}, 1.4f * s, h));
+    CHECK_FALSE(
+        tor.intersect(Ray{s * Vec3(-4.0f, 0.0f, 0.0f), Vec3(1.0f, 0.0f, 0.0f)}, 1.4f * s, h));
   }
 }
 
@@ -150,8 +150,10 @@ TEST_CASE("a torus's nearest hit is where a march of its inside test first chang
   int checked = 0;
   for (int k = 0; k < 400; ++k) {
     // From anywhere in a cube of side 6 towards a point of the torus's box: most rays meet it.
-    const Vec3 o = 6.0f * Vec3(rng.next_float() - 0.5f, rng.next_float() - 0.5f, rng.next_float() - 0.5f);
-    const Vec3 aim = Vec3(2.6f * (rng.next_float() - 0.5f), 0.6f * (rng.next_float() - 0.5f), 2.6f * (rng.next_float() - 0.5f));
+    const Vec3 o =
+        6.0f * Vec3(rng.next_float() - 0.5f, rng.next_float() - 0.5f, rng.next_float() - 0.5f);
+    const Vec3 aim = Vec3(2.6f * (rng.next_float() - 0.5f), 0.6f * (rng.next_float() - 0.5f),
+                          2.6f * (rng.next_float() - 0.5f));
     const Vec3 d = glm::normalize(aim - o);
     const double tmax = 8.0, step = tmax / 4000.0;
     const bool start = tor.inside(DVec3(o));

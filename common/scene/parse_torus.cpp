@@ -1,6 +1,6 @@
-// parse_torus: torus { major, minor [sturm] } (POV-Ray 3.7 reference 3.4.2.1.13): the tube of radius
-// minor about the circle of radius major in the xz plane, centred at the origin. `sturm` (POV-Ray's
-// choice of root solver) is read with the other object modifiers; ris has one solver.
+// parse_torus: torus { major, minor [sturm] } (POV-Ray 3.7 reference 3.4.2.1.13): the tube of
+// radius minor about the circle of radius major in the xz plane, centred at the origin. `sturm`
+// (POV-Ray's choice of root solver) is read with the other object modifiers; ris has one solver.
 #include "common/scene/parser_impl.hpp"
 
 namespace ris::sdl {

@@ -23,7 +23,8 @@ double poly_eval(const double* c, int degree, double x, double* error_bound) {
 
 namespace {
 
-// The one root of p in [a, b], where p is monotone and p(a), p(b) have opposite signs (or one is 0).
+// The one root of p in [a, b], where p is monotone and p(a), p(b) have opposite signs (or one is
+// 0).
 double bracketed_root(const double* c, int degree, double a, double b, double pa) {
   double d[kMaxPolyDegree];
   for (int i = 1; i <= degree; ++i) d[i - 1] = i * c[i];
@@ -39,8 +40,10 @@ double bracketed_root(const double* c, int degree, double a, double b, double pa
     const double dx = poly_eval(d, degree - 1, x);
     double next = dx != 0.0 ? x - px / dx : 0.5 * (a + b);
     if (!(next > a && next < b)) next = 0.5 * (a + b);
-    if (next == x || next == a || next == b) return next;  // the bracket is down to adjacent doubles
-    if (std::abs(next - x) <= 4.0 * std::numeric_limits<double>::epsilon() * std::abs(next)) return next;
+    if (next == x || next == a || next == b)
+      return next;  // the bracket is down to adjacent doubles
+    if (std::abs(next - x) <= 4.0 * std::numeric_limits<double>::epsilon() * std::abs(next))
+      return next;
     x = next;
   }
   return x;
@@ -48,7 +51,8 @@ double bracketed_root(const double* c, int degree, double a, double b, double pa
 
 }  // namespace
 
-int poly_roots(const double* c, int degree, double lo, double hi, double* roots, const double* c_error) {
+int poly_roots(const double* c, int degree, double lo, double hi, double* roots,
+               const double* c_error) {
   while (degree > 0 && c[degree] == 0.0) --degree;
   if (degree == 0 || !(lo <= hi)) return 0;
   if (degree == 1) {
@@ -86,7 +90,8 @@ int poly_roots(const double* c, int degree, double lo, double hi, double* roots,
   int count = 0;
   for (int k = 0; k < n_ends; ++k) {
     if (zero[k] && count < degree) roots[count++] = ends[k];
-    if (k + 1 < n_ends && count < degree && !zero[k] && !zero[k + 1] && (p[k] < 0.0) != (p[k + 1] < 0.0))
+    if (k + 1 < n_ends && count < degree && !zero[k] && !zero[k + 1] &&
+        (p[k] < 0.0) != (p[k + 1] < 0.0))
       roots[count++] = bracketed_root(c, degree, ends[k], ends[k + 1], p[k]);
   }
   return count;

@@ -25,7 +25,8 @@ struct SuperellipsoidMesh {
 inline constexpr int kSuperellipsoidSegments = 64;  // around z; half as many from pole to pole
 
 // The surface's mesh for exponents e, n > 0 (the caller checks them).
-SuperellipsoidMesh tessellate_superellipsoid(double e, double n, int segments = kSuperellipsoidSegments);
+SuperellipsoidMesh tessellate_superellipsoid(double e, double n,
+                                             int segments = kSuperellipsoidSegments);
 
 // The implicit function's value minus 1 at p (0 on the surface, < 0 inside).
 double superellipsoid_value(double e, double n, const DVec3& p);

@@ -41,14 +41,16 @@ bool Torus::intersect(const Ray& ray, float tmax, Hit& hit) const {
   o += shift * d;
   // (|p|^2 + k)^2 - 4 R^2 (px^2 + pz^2) with p = o + s d, |d| = 1, k = R^2 - r^2.
   const double bo = glm::dot(o, d), co = glm::dot(o, o), k = co + R * R - r * r;
-  const double dxz = d.x * d.x + d.z * d.z, oxz = o.x * d.x + o.z * d.z, cxz = o.x * o.x + o.z * o.z;
+  const double dxz = d.x * d.x + d.z * d.z, oxz = o.x * d.x + o.z * d.z,
+               cxz = o.x * o.x + o.z * o.z;
   const double R2 = R * R, k2 = k * k;
-  const double c[5] = {k2 - 4.0 * R2 * cxz, 4.0 * bo * k - 8.0 * R2 * oxz, 4.0 * bo * bo + 2.0 * k - 4.0 * R2 * dxz,
-                       4.0 * bo, 1.0};
+  const double c[5] = {k2 - 4.0 * R2 * cxz, 4.0 * bo * k - 8.0 * R2 * oxz,
+                       4.0 * bo * bo + 2.0 * k - 4.0 * R2 * dxz, 4.0 * bo, 1.0};
   // Each coefficient's error: a few roundings of the terms it sums (k itself sums |o|^2 and R^2).
   const double ak = co + R2 + r * r, g = 8.0 * std::numeric_limits<double>::epsilon();
-  const double c_error[5] = {g * (ak * ak + 4.0 * R2 * cxz), g * (4.0 * std::abs(bo) * ak + 8.0 * R2 * std::abs(oxz)),
-                             g * (4.0 * bo * bo + 2.0 * ak + 4.0 * R2 * dxz), g * 4.0 * std::abs(bo), 0.0};
+  const double c_error[5] = {
+      g * (ak * ak + 4.0 * R2 * cxz), g * (4.0 * std::abs(bo) * ak + 8.0 * R2 * std::abs(oxz)),
+      g * (4.0 * bo * bo + 2.0 * ak + 4.0 * R2 * dxz), g * 4.0 * std::abs(bo), 0.0};
   double roots[kMaxPolyDegree];
   const int n = poly_roots(c, 4, -shift, s_far - shift, roots, c_error);
   for (int i = 0; i < n; ++i) {
