@@ -11,7 +11,7 @@
 namespace ris {
 namespace {
 
-constexpr int kKinds = 8;  // the kinds of ShapeRef::Kind
+constexpr int kKinds = 9;  // the kinds of ShapeRef::Kind
 
 int kind_index(ShapeRef::Kind k) { return static_cast<int>(k); }
 
@@ -85,7 +85,7 @@ std::optional<std::vector<Triangle>> polygon_fan(const ScenePolygon& p) {
 
 // Counts of degenerate input, reported once per kind.
 struct Degenerate {
-  int triangles = 0, spheres = 0, discs = 0, boxes = 0, cones = 0, tori = 0, planes = 0, normals = 0;
+  int triangles = 0, spheres = 0, discs = 0, boxes = 0, cones = 0, tori = 0, quartics = 0, planes = 0, normals = 0;
 };
 
 }  // namespace
@@ -118,7 +118,8 @@ World::World(const Scene& scene, int threads) : scene_(&scene) {
     for (const auto& shape : list) any_no_shadow = any_no_shadow || shape.no_shadow;
   };
   note(scene.spheres), note(scene.triangles), note(scene.boxes), note(scene.discs);
-  note(scene.polygons), note(scene.cones), note(scene.tori), note(scene.planes);
+  note(scene.polygons), note(scene.cones), note(scene.tori), note(scene.quartics);
+  note(scene.planes);
   Degenerate bad;
   // A shape goes into the lists as a ShapePrimitive placed by its motion, its transform, or
   // nothing.
@@ -249,6 +250,12 @@ World::World(const Scene& scene, int threads) : scene_(&scene) {
         return !std::isfinite(g.major) || !std::isfinite(g.minor) || !(g.minor > 0.0f) || !(g.major >= 0.0f);
       },
       &bad.tori, stays_analytic);
+  add_analytic(
+      scene.quartics, ShapeRef::Kind::Quartic, "quartic",
+      [](const Quartic& g) {
+        return !g.c || !std::all_of(g.c->begin(), g.c->end(), [](double a) { return std::isfinite(a); });
+      },
+      &bad.quartics, stays_analytic);
   std::vector<std::pair<int, ScenePlane>> moving;
   for (size_t i = 0; i < scene.planes.size(); ++i) {
     const ScenePlane& p = scene.planes[i];
@@ -291,6 +298,7 @@ World::World(const Scene& scene, int threads) : scene_(&scene) {
   emitter_index[kind_index(ShapeRef::Kind::Cone)].assign(scene.cones.size(), -1);
   emitter_index[kind_index(ShapeRef::Kind::Plane)].assign(scene.planes.size(), -1);
   emitter_index[kind_index(ShapeRef::Kind::Torus)].assign(scene.tori.size(), -1);
+  emitter_index[kind_index(ShapeRef::Kind::Quartic)].assign(scene.quartics.size(), -1);
   for (size_t e = 0; e < scene.emitters.size(); ++e) {
     ShapeRef r = scene.emitters[e];
     int k = kind_index(r.kind);
@@ -323,6 +331,7 @@ World::World(const Scene& scene, int threads) : scene_(&scene) {
   warn(bad.discs, "disc(s) of zero area or a bad normal left out");
   warn(bad.cones, "cone(s) or cylinder(s) of zero length or radius left out");
   warn(bad.tori, "tori with a non-positive or non-finite radius left out");
+  warn(bad.quartics, "quartic(s) or quadric(s) with a non-finite coefficient left out");
   warn(bad.planes, "plane(s) with a zero or non-finite normal left out");
   warn(bad.normals,
        "triangle(s) with a zero or non-finite mesh normal: shaded with the geometric normal");
@@ -345,6 +354,8 @@ const ShapeBase& shape_base(const Scene& s, ShapeRef ref) {
       return s.cones[ref.index];
     case ShapeRef::Kind::Torus:
       return s.tori[ref.index];
+    case ShapeRef::Kind::Quartic:
+      return s.quartics[ref.index];
     case ShapeRef::Kind::Plane:
       break;
   }

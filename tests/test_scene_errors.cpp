@@ -36,10 +36,12 @@ TEST_CASE("every number must be finite", "[unit]") {
 TEST_CASE("unknown keywords and unsupported constructs are named", "[unit]") {
   check_error("foo { }", "undeclared identifier 'foo'", 1, 1);
   check_error("\n  difference { box { 0, 1 } mesh { triangle { 0, x, y } } }", "has no inside", 2, 29);
-  check_error("quartic { <1, 0, 0> }", "quartic", 1, 1);
+  check_error("cubic { <1, 0, 0> }", "cubic", 1, 1);
   check_error("torus { 1, 0 }", "minor radius must be positive", 1, 12);
   check_error("torus { -1, 0.5 }", "major radius must not be negative", 1, 9);
   check_error("torus { 1, 0.2 pigment { rgb 1 } finish { emission 1 } }", "emitting torus", 1, 1);
+  check_error("quadric { <1, 1, 1>, <0, 0, 0>, <0, 0, 0>, -1 }", "unbounded quadric needs bounded_by", 1, 1);
+  check_error("quartic { <1, 2, 3> }", "35 coefficients, not 3", 1, 11);
   check_error("superellipsoid { <0, 1> }", "exponents <e, n> must lie in", 1, 18);
   check_error("intersection { box { 0, 1 } superellipsoid { <1, 1> } }", "has no inside", 1, 29);
   check_error("cylinder { 0, 0, 1 }", "the same point", 1, 1);

@@ -103,7 +103,8 @@ ShapeSample sample_shape(const Shape& s, Vec2 u) {
         using T = std::decay_t<decltype(shape)>;
         if constexpr (std::is_same_v<T, Triangle>)
           return sample_triangle_area(shape, u);
-        else if constexpr (std::is_same_v<T, Cone> || std::is_same_v<T, Plane> || std::is_same_v<T, Torus>)
+        else if constexpr (std::is_same_v<T, Cone> || std::is_same_v<T, Plane> || std::is_same_v<T, Torus> ||
+                           std::is_same_v<T, Quartic>)
           throw std::logic_error("cones, tori and planes are not sampled (they never emit)");
         else
           return shape.sample_area(u);

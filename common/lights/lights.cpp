@@ -18,6 +18,7 @@ const char* kind_name(ShapeRef::Kind k) {
     case ShapeRef::Kind::Cone: return "cone";
     case ShapeRef::Kind::Plane: return "plane";
     case ShapeRef::Kind::Torus: return "torus";
+    case ShapeRef::Kind::Quartic: return "quartic";
   }
   return "shape";
 }
@@ -38,6 +39,7 @@ const ShapeBase& base_of(const Scene& scene, const ShapeRef& ref) {
     case ShapeRef::Kind::Cone: return scene.cones.at(i);
     case ShapeRef::Kind::Plane: return scene.planes.at(i);
     case ShapeRef::Kind::Torus: return scene.tori.at(i);
+    case ShapeRef::Kind::Quartic: return scene.quartics.at(i);
   }
   throw std::invalid_argument("unknown emitter kind");
 }
@@ -195,6 +197,7 @@ Lights::Lights(const Scene& scene, LightSamplingMode mode, LightSelection select
         break;
       case ShapeRef::Kind::Cone: unsupported(ref, "a cone or cylinder does not emit");
       case ShapeRef::Kind::Torus: unsupported(ref, "a torus does not emit");
+      case ShapeRef::Kind::Quartic: unsupported(ref, "a quartic does not emit");
       case ShapeRef::Kind::Plane: break;
     }
     size_t before = lights_.size();

@@ -45,6 +45,12 @@ inline sdl::DVec3 vector(const sdl::DMat4& m, const sdl::DVec3& v) {
 // A normal under m: by the inverse transpose, normalised.
 sdl::DVec3 normal(const sdl::DMat4& m, const sdl::DVec3& n);
 Xform xform_of(const sdl::DMat4& m);
+// A quartic or quadric node's coefficients, shared by its surface and its inside test.
+inline Quartic quartic_of(const sdl::Node& n) {
+  auto c = std::make_shared<QuarticCoefficients>();
+  std::copy(n.coefficients.begin(), n.coefficients.end(), c->begin());
+  return Quartic{std::move(c)};
+}
 // A similarity (rotation, uniform scale, translation): spheres and discs stay spheres and discs.
 bool similarity(const sdl::DMat4& m, double& scale);
 

@@ -44,6 +44,10 @@ std::optional<Solid> Flattener::solid_of(const NodePtr& n, Chain chain) const {
       leaf(Solid::Kind::Torus);
       s.torus = Torus{narrow(n->a, "the torus major radius"), narrow(n->b, "the torus minor radius")};
       break;
+    case Node::Kind::Quartic:
+      leaf(Solid::Kind::Quartic);
+      s.quartic = quartic_of(*n);
+      break;
     case Node::Kind::Plane:
       leaf(Solid::Kind::Plane);
       s.plane = Plane{f3(glm::normalize(n->points[0])), narrow(n->a, "the plane offset")};
@@ -63,7 +67,7 @@ std::optional<Solid> Flattener::solid_of(const NodePtr& n, Chain chain) const {
     default:
       throw SceneError(n->pos, "a " + n->keyword +
                                    " has no inside: it cannot be an operand of intersection, difference or merge "
-                                   "(sphere, box, cylinder, cone, torus, plane and CSG of them can)");
+                                   "(sphere, box, cylinder, cone, torus, quartic, quadric, plane and CSG of them can)");
   }
   return s;
 }

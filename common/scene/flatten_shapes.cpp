@@ -163,6 +163,25 @@ void Flattener::shape(const Node& n, const Chain& chain, int material, bool no_s
       s_.tori.push_back(t);
       return;
     }
+    case Node::Kind::Quartic: {
+      if (s_.materials[material].is_emitter())
+        throw SceneError(n.pos, "an emitting " + n.keyword + " is outside the ris subset (no light sampling for it)");
+      const Aabb region = base.clip ? base.clip->region.bounds() : Aabb{Vec3(-kInfinity), Vec3(kInfinity)};
+      if (!(std::isfinite(region.lo.x) && std::isfinite(region.lo.y) && std::isfinite(region.lo.z) &&
+            std::isfinite(region.hi.x) && std::isfinite(region.hi.y) && std::isfinite(region.hi.z)))
+        throw SceneError(n.pos, "an unbounded " + n.keyword + " needs bounded_by, clipped_by or a bounded "
+                                "CSG operand beside it (sphere, box, cylinder, cone, torus) in ris");
+      DMat4 m;
+      SceneQuartic q;
+      static_cast<ShapeBase&>(q) = base;
+      q.geom = quartic_of(n);
+      if (moves(chain, identity, m))
+        q.motion = chain_motion(chain);
+      else
+        q.set_xform(xform_of(m));
+      s_.quartics.push_back(q);
+      return;
+    }
     case Node::Kind::Polygon: polygon(n, chain, base); return;
     default: triangles(n, chain, base); return;
   }

@@ -36,8 +36,6 @@ const char* unsupported_object(const std::string& w) {
       {"prism", "prism is outside the ris subset"},
       {"sor", "sor is outside the ris subset"},
       {"sphere_sweep", "sphere_sweep is outside the ris subset"},
-      {"quadric", "quadric is outside the ris subset"},
-      {"quartic", "quartic is outside the ris subset"},
       {"cubic", "cubic is outside the ris subset"},
       {"poly", "poly is outside the ris subset"},
       {"polynomial", "polynomial is outside the ris subset"},
@@ -214,20 +212,23 @@ bool Parser::parse_modifier(Node& n) {
     Token k = take();
     skip_block(k.pos);
     warn_once("normal", k.pos, "normal { } (bump mapping) skipped: ris shades with the true surface normal");
-  } else if (w == "bounded_by") {
+  } else if (w == "bounded_by" && n.kind != Node::Kind::Quartic) {
     skip_block(take().pos);  // a bounding hint for POV-Ray's own speed: no effect on the image
   } else if (w == "photons" || w == "radiosity") {
     Token k = take();
     skip_block(k.pos);
     warn_once(w, k.pos, w + " { } skipped: path tracing needs no photon or radiosity settings");
-  } else if (w == "clipped_by") {
+  } else if (w == "clipped_by" || (w == "bounded_by" && n.kind == Node::Kind::Quartic)) {
+    // A quartic's bounded_by clips it (parse_quartic.cpp); bounded_by { clipped_by } is that clip.
     const Token k = take();
-    expect_punct("{", "after clipped_by");
-    if (accept_ident("bounded_by")) {  // clipped_by { bounded_by }: clipped by the bounds, which ris has none of
+    expect_punct("{", (std::string("after ") + w).c_str());
+    if (w == "bounded_by" && accept_ident("clipped_by")) {
+      // bounded_by { clipped_by }: the bound is the clip, read already.
+    } else if (accept_ident("bounded_by")) {  // clipped_by { bounded_by }: clipped by the bounds, which ris has none of
       warn_once("clipped_by bounded_by", k.pos, "clipped_by { bounded_by } ignored: ris keeps no bounded_by objects");
     } else {
       while (!peek().is_punct("}")) {
-        if (!at_object_start()) fail_here("expected an object in clipped_by, found " + describe(peek()));
+        if (!at_object_start()) fail_here("expected an object in " + w + ", found " + describe(peek()));
         n.clipped_by.push_back(parse_object());
         const NodePtr& c = n.clipped_by.back();
         if (!c->unsupported.empty() && n.unsupported.empty()) {
@@ -236,7 +237,7 @@ bool Parser::parse_modifier(Node& n) {
         }
       }
     }
-    expect_punct("}", "to close clipped_by");
+    expect_punct("}", (std::string("to close ") + w).c_str());
   } else if (w == "inverse" || w == "no_image" || w == "no_reflection" || w == "open" ||
              w == "interior_texture") {
     Token k = take();
@@ -454,6 +455,8 @@ NodePtr Parser::parse_object() {
     if (n->points[0] == n->points[1]) fail(kw.pos, "the base and cap points of a " + w + " are the same point");
   } else if (w == "torus") {
     parse_torus_body(*n);
+  } else if (w == "quartic" || w == "quadric") {
+    parse_quartic_body(*n, w);
   } else if (w == "superellipsoid") {
     parse_superellipsoid_body(*n);
   } else if (w == "triangle" || w == "smooth_triangle") {

@@ -48,6 +48,7 @@ void for_each_shape(const Scene& s, const std::function<void(const DBox&, bool)>
   visit(s.discs);
   visit(s.cones);
   visit(s.tori);
+  visit(s.quartics);
   visit(s.polygons);
 }
 

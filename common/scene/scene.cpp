@@ -112,6 +112,7 @@ Effects analyse_effects(const Scene& s) {
   any_motion(s.discs);
   any_motion(s.cones);
   any_motion(s.tori);
+  any_motion(s.quartics);
   any_motion(s.polygons);
   any_motion(s.planes);
   e.environment = max_component(s.environment) > 0.0f;
@@ -131,6 +132,7 @@ Effects analyse_effects(const Scene& s) {
   scan_materials(s, s.discs, e);
   scan_materials(s, s.cones, e);
   scan_materials(s, s.tori, e);
+  scan_materials(s, s.quartics, e);
   scan_materials(s, s.polygons, e);
   scan_materials(s, s.planes, e);
   return e;

@@ -100,6 +100,10 @@ struct SceneCone : ShapeBase {
 struct SceneTorus : ShapeBase {
   Torus geom;
 };
+// POV-Ray quartic and quadric (common/shapes/quartic.hpp), in its own space, always clipped.
+struct SceneQuartic : ShapeBase {
+  Quartic geom;
+};
 // POV-Ray polygon: loops in one plane, filled by the even-odd rule (geom), and the loops as parsed.
 struct ScenePolygon : ShapeBase {
   Polygon geom;
@@ -165,7 +169,7 @@ struct ScenePointLight {
 
 // Which kind of shape, and which one: how a list of emitters points into the shape lists.
 struct ShapeRef {
-  enum class Kind { Sphere, Triangle, Box, Disc, Polygon, Cone, Torus, Plane };  // Plane last (Lights)
+  enum class Kind { Sphere, Triangle, Box, Disc, Polygon, Cone, Torus, Quartic, Plane };  // Plane last (Lights)
   Kind kind = Kind::Sphere;
   int index = 0;
 };
@@ -197,6 +201,7 @@ struct Scene {
   std::vector<ScenePolygon> polygons;
   std::vector<SceneCone> cones;
   std::vector<SceneTorus> tori;
+  std::vector<SceneQuartic> quartics;
   std::vector<ScenePlane> planes;
   // Object to world at shutter time t in [0, 1], re-evaluating the SDL expressions with clock = t
   // (ris::Motion of common/shapes/primitive.hpp). It may throw SceneError if an expression fails

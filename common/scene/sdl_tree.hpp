@@ -120,7 +120,7 @@ using NodePtr = std::shared_ptr<const Node>;
 
 struct Node {
   enum class Kind {
-    Sphere, Box, Plane, Disc, Triangle, SmoothTriangle, Polygon, Mesh, Cone, Torus,  // shapes (Cone: cone, cylinder)
+    Sphere, Box, Plane, Disc, Triangle, SmoothTriangle, Polygon, Mesh, Cone, Torus, Quartic,  // shapes (Cone: cone, cylinder)
     Union, Reference, Light,                                             // structure
     Intersection, Difference, Merge,                                     // CSG (common/shapes/csg.hpp)
     RectLight, SphereLight, PointLight,                                  // ris.inc, native
@@ -133,6 +133,7 @@ struct Node {
   ExprPtr center, radius;      // sphere (symbolic, may move)
   std::vector<DVec3> points;   // box corners; plane normal; disc centre, normal; triangle/polygon points;
                                // RectLight centre, edge1, edge2; SphereLight centre; PointLight position
+  std::vector<double> coefficients;  // quartic, quadric: the 35 in POV-Ray's order
   std::vector<DVec3> normals;  // smooth_triangle normals; mesh normals
   double a = 0.0, b = 0.0;     // plane offset; disc radius, hole radius; SphereLight radius;
                                // cone base and cap radius (points: base, cap); torus major, minor radius

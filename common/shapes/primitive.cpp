@@ -53,7 +53,7 @@ Aabb ShapePrimitive::world_bounds() const {
   if (clip) {
     // Static (the loader refuses moving CSG): the shape's box cut by the region's.
     const Aabb region = clip->region.bounds();
-    if (std::holds_alternative<Plane>(shape)) return region;
+    if (std::holds_alternative<Plane>(shape) || std::holds_alternative<Quartic>(shape)) return region;
     Vec3 corners[8];
     transformed_corners(local, to_world, corners);
     Aabb out;

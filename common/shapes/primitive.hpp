@@ -23,6 +23,7 @@
 #include "common/shapes/plane.hpp"
 #include "common/shapes/polygon.hpp"
 #include "common/shapes/sphere.hpp"
+#include "common/shapes/quartic.hpp"
 #include "common/shapes/torus.hpp"
 #include "common/shapes/triangle.hpp"
 
@@ -32,7 +33,7 @@
 
 namespace ris {
 
-using Shape = std::variant<Sphere, Disc, Box, Polygon, Triangle, Cone, Plane, Torus>;
+using Shape = std::variant<Sphere, Disc, Box, Polygon, Triangle, Cone, Plane, Torus, Quartic>;
 // Object to world at a time in the shutter interval [0, 1] (supplied by the scene).
 using Motion = std::function<Mat4(float time)>;
 
