@@ -69,7 +69,7 @@ int main(int argc, char** argv) {
   }
   const World world(scene, threads);
   const ch02::SceneAntialiaser ch02_sample{
-      ch02::SceneRadiance{world, camera_rays(scene, kW, kH, {.lens = false, .shutter = false})},
+      ch02::SceneRadiance{world, camera_rays(scene, kW, kH, CameraEffects::of_chapter(2))},
       FilterKind::Box};
   const ch06::MotionBlur ch06_sample{ch06::ShutterRadiance{world, camera_rays(scene, kW, kH)},
                                      FilterKind::Box};

@@ -1,4 +1,4 @@
-// Chapter 01, ray casting: AOVs against closed forms, the camera ray against common/camera's,
+// Chapter 01, ray casting: AOVs against closed forms, the camera ray against POV-Ray's in double,
 // pixel coverage of an orthographic camera, determinism over threads, and the binary's behaviour.
 #include <sys/wait.h>
 
@@ -28,7 +28,7 @@ constexpr int kW = 48, kH = 36;
 Image render_aov(const Scene& scene, Aov aov, PixelSampling pixel, uint32_t spp = 1,
                  int threads = 2, int w = kW, int h = kH) {
   World world(scene, threads);
-  RayCaster caster{world, camera_rays(scene, w, h, {.lens = false, .shutter = false}), aov, pixel};
+  RayCaster caster{world, camera_rays(scene, w, h, CameraEffects::of_chapter(1)), aov, pixel};
   RenderSettings rs;
   rs.spp = spp;
   rs.threads = threads;
@@ -73,8 +73,10 @@ double sphere_t(DVec3 o, DVec3 d, DVec3 c, double r) {
 
 }  // namespace
 
-TEST_CASE("camera_ray is the POV-Ray camera ray of common camera",
+TEST_CASE("camera_ray is the POV-Ray camera ray computed again in double",
           "[exercise][ch01][ex_camera_ray]") {
+  // The oracle: docs/povray-semantics.md § 5 in double, F = (u/W - 1/2) R + (1/2 - v/H) U; a
+  // pinhole ray leaves location along D + F, an orthographic one leaves location + F along D.
   const CameraDesc cams[] = {
       make_look_at_camera(Vec3(1, 2, -3), Vec3(0, 0.5f, 0), Vec3(0, 1, 0), 55.0f, 4.0f / 3.0f),
       make_look_at_camera(Vec3(-4, 1, 2), Vec3(0, 0, 0), Vec3(0.2f, 1, 0), 90.0f, 2.0f),
@@ -82,12 +84,16 @@ TEST_CASE("camera_ray is the POV-Ray camera ray of common camera",
   };
   Pcg32 rng(1, 1);
   for (const CameraDesc& cam : cams) {
+    const bool ortho = cam.projection == CameraDesc::Projection::Orthographic;
     for (int i = 0; i < 200; ++i) {
       Vec2 film(320 * rng.next_float(), 240 * rng.next_float());
+      const DVec3 f = (double(film.x) / 320 - 0.5) * DVec3(cam.right) +
+                      (0.5 - double(film.y) / 240) * DVec3(cam.up);
+      const DVec3 origin = DVec3(cam.location) + (ortho ? f : DVec3(0.0));
+      const DVec3 dir = glm::normalize(DVec3(cam.direction) + (ortho ? DVec3(0.0) : f));
       Ray mine = camera_ray(cam, 320, 240, film);
-      Ray ref = generate_ray(cam, 320, 240, film, Vec2(0.5f), 0.0f);
-      CHECK(glm::length(mine.dir - glm::normalize(ref.dir)) < 1e-6f);
-      CHECK(glm::length(mine.origin - ref.origin) < 1e-6f * (1.0f + glm::length(ref.origin)));
+      CHECK(glm::length(DVec3(mine.dir) - dir) < 1e-6);
+      CHECK(glm::length(DVec3(mine.origin) - origin) < 1e-6 * (1.0 + glm::length(origin)));
       CHECK(glm::length(mine.dir) == Approx(1.0f).epsilon(1e-6));
       CHECK(mine.time == 0.0f);
       CHECK(mine.tmax == kInfinity);

@@ -291,7 +291,7 @@ TEST_CASE("ch02 images are bit-identical for 1 and 2 threads", "[analytic][ch02]
     for (SamplerKind sampler : {SamplerKind::Random, SamplerKind::Stratified, SamplerKind::Sobol}) {
       INFO(filter_kind_name(filter) << " " << sampler_kind_name(sampler));
       const SceneAntialiaser aa{
-          SceneRadiance{world, camera_rays(scene, 40, 30, {.lens = false, .shutter = false})},
+          SceneRadiance{world, camera_rays(scene, 40, 30, CameraEffects::of_chapter(2))},
           filter};
       Image images[2];
       for (int threads : {1, 2}) {

@@ -469,8 +469,8 @@ TEST_CASE("Cook's branching with N 1 and N 4 agree on glossy.pov per block", "[a
   const int w = 24, h = 18;
   const Scene scene = glossy_scene(w, h);
   const World world(scene, 2);
-  const BranchingRadiance one{world, camera_rays(scene, w, h), BsdfSampling::Lobe, 1, 2};
-  const BranchingRadiance four{world, camera_rays(scene, w, h), BsdfSampling::Lobe, 4, 2};
+  const BranchingRadiance one{world, camera_rays(scene, w, h, CameraEffects::of_chapter(4)), BsdfSampling::Lobe, 1, 2};
+  const BranchingRadiance four{world, camera_rays(scene, w, h, CameraEffects::of_chapter(4)), BsdfSampling::Lobe, 4, 2};
   Film a(w, h), b(w, h);
   render_into(a, one, 512, 8);
   render_into(b, four, 32, 9);
@@ -490,8 +490,8 @@ TEST_CASE("Cook's branching at depth 1 is the one-bounce estimator bit for bit",
   // scene) and sums them in the same order.
   const Scene scene = glossy_scene(16, 12);
   const World world(scene, 2);
-  const GlossyRadiance glossy{world, camera_rays(scene, 16, 12), BsdfSampling::Lobe, 3};
-  const BranchingRadiance branching{world, camera_rays(scene, 16, 12), BsdfSampling::Lobe, 3, 1};
+  const GlossyRadiance glossy{world, camera_rays(scene, 16, 12, CameraEffects::of_chapter(4)), BsdfSampling::Lobe, 3};
+  const BranchingRadiance branching{world, camera_rays(scene, 16, 12, CameraEffects::of_chapter(4)), BsdfSampling::Lobe, 3, 1};
   Film a(16, 12), b(16, 12);
   const RenderResult ra = render_into(a, glossy, 4, 3), rb = render_into(b, branching, 4, 3);
   CHECK(ra.rays == rb.rays);

@@ -1,7 +1,7 @@
 // Chapter 05, depth of field: the blur spot of an emissive disc off the plane of focus has the
 // closed-form circle-of-confusion radius (its second moment) and keeps its flux; a disc on the
 // plane of focus stays sharp; `aperture 0` changes no pixel and a pinhole scene draws no lens
-// dimension; the thin-lens ray of the exercise is common generate_ray's; threads and the binary's
+// dimension; the thin-lens ray of the exercise against the closed form; threads and the binary's
 // command line.
 #include <sys/wait.h>
 
@@ -125,7 +125,7 @@ TEST_CASE("the blur spot has the closed-form circle of confusion and keeps its f
   const double wrong =
       0.5 * (1.03 * r_px) * (1.03 * r_px) + 0.5 * s_px * s_px;  // a 3% larger radius
   const MomentSamples f{
-      LensRadiance{world, camera_rays(scene, kCrop, kCrop, {.lens = true, .shutter = false})},
+      LensRadiance{world, camera_rays(scene, kCrop, kCrop, CameraEffects::of_chapter(5))},
       moment, wrong};
   const Sums s = render_sums(*render_film(kCrop, kCrop, settings(256, 2), f));
   const double flux = kPi * s_px * s_px;
@@ -141,7 +141,7 @@ TEST_CASE("the blur spot has the closed-form circle of confusion and keeps its f
   const Scene focused = coc_scene(5.0, s_px, 0.4);
   const World world_f(focused, 2);
   const MomentSamples g{
-      LensRadiance{world_f, camera_rays(focused, kCrop, kCrop, {.lens = true, .shutter = false})},
+      LensRadiance{world_f, camera_rays(focused, kCrop, kCrop, CameraEffects::of_chapter(5))},
       0.5 * s_px * s_px, 0.0};
   const Sums t = render_sums(*render_film(kCrop, kCrop, settings(256, 2), g));
   CHECK(std::abs(t.z(0, flux)) < 4.5);
@@ -156,10 +156,10 @@ TEST_CASE("a disc on the plane of focus stays sharp through the lens", "[analyti
   const Scene focused = coc_scene(5.0, s_px, 0.4), blurred = coc_scene(6.0, s_px, 0.4);
   const World wf(focused, 2), wb(blurred, 2);
   const DepthOfField df{
-      LensRadiance{wf, camera_rays(focused, kCrop, kCrop, {.lens = true, .shutter = false})},
+      LensRadiance{wf, camera_rays(focused, kCrop, kCrop, CameraEffects::of_chapter(5))},
       FilterKind::Box};
   const DepthOfField db{
-      LensRadiance{wb, camera_rays(blurred, kCrop, kCrop, {.lens = true, .shutter = false})},
+      LensRadiance{wb, camera_rays(blurred, kCrop, kCrop, CameraEffects::of_chapter(5))},
       FilterKind::Box};
   const auto a = render_film(kCrop, kCrop, settings(16, 2), df),
              b = render_film(kCrop, kCrop, settings(16, 2), db);
@@ -206,17 +206,17 @@ TEST_CASE("aperture 0 changes no pixel and a pinhole draws no lens dimension", "
   for (SamplerKind k : {SamplerKind::Random, SamplerKind::Sobol}) {
     const RenderSettings rs = settings(4, 2, k);
     const DepthOfField fp{
-        LensRadiance{wp, camera_rays(plain, 40, 30, {.lens = true, .shutter = false})},
+        LensRadiance{wp, camera_rays(plain, 40, 30, CameraEffects::of_chapter(5))},
         FilterKind::Tent};
     const DepthOfField fz{
-        LensRadiance{wz, camera_rays(zero, 40, 30, {.lens = true, .shutter = false})},
+        LensRadiance{wz, camera_rays(zero, 40, 30, CameraEffects::of_chapter(5))},
         FilterKind::Tent};
     CHECK(same_pixels(*render_film(40, 30, rs, fp), *render_film(40, 30, rs, fz)));
   }
   // The number of Lens requests of each pixel sample, as an image: 0 without a lens, 1 with one.
   const auto lens_dims = [](const World& w, const Scene& s) {
     return [&w, &s](int px, int py, ThreadContext& ctx) {
-      DepthOfField{LensRadiance{w, camera_rays(s, 40, 30, {.lens = true, .shutter = false})},
+      DepthOfField{LensRadiance{w, camera_rays(s, 40, 30, CameraEffects::of_chapter(5))},
                    FilterKind::Box}(px, py, ctx);
       return Rgb(static_cast<float>(ctx.sampler.dimensions_used(SampleUse::Lens)),
                  static_cast<float>(ctx.sampler.dimensions_used_total()), 0.0f);
@@ -230,23 +230,31 @@ TEST_CASE("aperture 0 changes no pixel and a pinhole draws no lens dimension", "
   CHECK(one.sum.y == 2.0 * 40.0 * 30.0);
 }
 
-TEST_CASE("thin_lens_ray is common generate_ray and focuses on the plane of focus",
+TEST_CASE("thin_lens_ray runs from the lens point to the pinhole ray's point on the plane of focus",
           "[exercise][ch05][ex_thin_lens_ray]") {
   CameraDesc cam = make_look_at_camera(Vec3(0.3f, 1.5f, -5), Vec3(0, 0.5f, 2), Vec3(0, 1, 0), 40.0f,
                                        4.0f / 3.0f);
   cam.aperture = 0.8f;
   cam.focal_distance = 7.28f;
   const Vec3 view = glm::normalize(cam.direction);
+  // The oracle, in double (pbrt-v4's thin lens): the pinhole ray's direction d = D + F through the
+  // film point meets the plane of focus, at distance f_d along the view direction, in
+  // p_focus = location + d f_d / (d . view); the ray runs from the lens point to p_focus.
+  const auto p_focus = [&](Vec2 film) {
+    const DVec3 d = DVec3(cam.direction) + (double(film.x) / 64 - 0.5) * DVec3(cam.right) +
+                    (0.5 - double(film.y) / 48) * DVec3(cam.up);
+    return DVec3(cam.location) + d * (double(cam.focal_distance) / glm::dot(d, DVec3(view)));
+  };
   Pcg32 rng(hash_u64(11), 3);
   for (int i = 0; i < 200; ++i) {
     const Vec2 film(rng.next_float() * 64, rng.next_float() * 48);
     const Vec2 u1(rng.next_float(), rng.next_float()), u2(rng.next_float(), rng.next_float());
-    const Ray a = thin_lens_ray(cam, 64, 48, film, u1),
-              b = generate_ray(cam, 64, 48, film, u1, 0.0f);
+    const Ray a = thin_lens_ray(cam, 64, 48, film, u1);
     const Ray c = thin_lens_ray(cam, 64, 48, film, u2);
     INFO("sample " << i);
-    CHECK(glm::length(a.origin - b.origin) < 1e-5f);
-    CHECK(glm::length(a.dir - b.dir) < 1e-5f);
+    const DVec3 lens(lens_point(cam, u1));
+    CHECK(glm::length(DVec3(a.origin) - lens) < 1e-5);
+    CHECK(glm::length(DVec3(a.dir) - glm::normalize(p_focus(film) - lens)) < 1e-5);
     CHECK(std::abs(glm::length(a.dir) - 1.0f) < 1e-6f);
     // Both lens rays meet the focal plane in the same point.
     const auto on_focal_plane = [&](const Ray& r) {
@@ -260,8 +268,8 @@ TEST_CASE("thin_lens_ray is common generate_ray and focuses on the plane of focu
   CameraDesc pin = cam;
   pin.aperture = 0.0f;
   const Ray p = thin_lens_ray(pin, 64, 48, Vec2(10.5f, 7.25f), Vec2(0.9f, 0.1f));
-  const Ray q = generate_ray(pin, 64, 48, Vec2(10.5f, 7.25f), Vec2(0.0f), 0.0f);
-  CHECK((p.origin == q.origin && p.dir == q.dir));
+  const Ray q = camera_ray(pin, 64, 48, Vec2(10.5f, 7.25f));
+  CHECK((p.origin == q.origin && p.dir == q.dir));  // without a lens: the pinhole ray
 }
 
 TEST_CASE("ch05 images are bit-identical for 1 and 2 threads", "[unit][ch05]") {
@@ -273,7 +281,7 @@ TEST_CASE("ch05 images are bit-identical for 1 and 2 threads", "[unit][ch05]") {
   const World world(scene, 2);
   for (SamplerKind k : {SamplerKind::Random, SamplerKind::Stratified, SamplerKind::Sobol}) {
     const DepthOfField f{
-        LensRadiance{world, camera_rays(scene, 40, 30, {.lens = true, .shutter = false})},
+        LensRadiance{world, camera_rays(scene, 40, 30, CameraEffects::of_chapter(5))},
         FilterKind::Gaussian};
     CHECK(same_pixels(*render_film(40, 30, settings(8, 1, k), f),
                       *render_film(40, 30, settings(8, 2, k), f)));
@@ -322,10 +330,10 @@ TEST_CASE("a static pinhole scene gives chapter 02's image bit for bit", "[unit]
   for (FilterKind filter : {FilterKind::Box, FilterKind::Gaussian})
     for (SamplerKind k : {SamplerKind::Random, SamplerKind::Sobol}) {
       const ch02::SceneAntialiaser theirs{
-          ch02::SceneRadiance{world, camera_rays(scene, 40, 30, {.lens = false, .shutter = false})},
+          ch02::SceneRadiance{world, camera_rays(scene, 40, 30, CameraEffects::of_chapter(2))},
           filter};
       const DepthOfField mine{
-          LensRadiance{world, camera_rays(scene, 40, 30, {.lens = true, .shutter = false})},
+          LensRadiance{world, camera_rays(scene, 40, 30, CameraEffects::of_chapter(5))},
           filter};
       CHECK(same_pixels(*render_film(40, 30, settings(4, 2, k), theirs),
                         *render_film(40, 30, settings(4, 2, k), mine)));

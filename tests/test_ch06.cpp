@@ -275,7 +275,7 @@ TEST_CASE("a static pinhole scene gives chapter 02's image bit for bit", "[unit]
   for (FilterKind filter : {FilterKind::Box, FilterKind::Gaussian})
     for (SamplerKind k : {SamplerKind::Random, SamplerKind::Sobol}) {
       const ch02::SceneAntialiaser theirs{
-          ch02::SceneRadiance{world, camera_rays(scene, 40, 30, {.lens = false, .shutter = false})},
+          ch02::SceneRadiance{world, camera_rays(scene, 40, 30, CameraEffects::of_chapter(2))},
           filter};
       const MotionBlur mine{ShutterRadiance{world, camera_rays(scene, 40, 30)}, filter};
       CHECK(same_pixels(*render_film(40, 30, settings(4, 2, k), theirs),

@@ -1,8 +1,9 @@
 // A moving camera in every chapter that renders with a camera. The camera sample (lens point,
 // shutter time, the camera placed where it is at that time) is one function,
 // common/camera/camera_sample.hpp, so every chapter that simulates the shutter must blur a panning
-// camera the same way, and every chapter that leaves the shutter out must say so and render
-// shutter time 0.
+// camera the same way, and every chapter before the shutter (chapter 06) must say so and render
+// shutter time 0; likewise every chapter before the thin lens (chapter 05) renders an aperture as
+// the pinhole and says so.
 //
 // The scene: a pinhole looking down +z at a Lambertian emitter of radiance 1 on black, parallel to
 // the film at distance 1, 8 pixels wide and taller than the view; over the shutter the camera
@@ -46,10 +47,12 @@ constexpr double kLeft = 12.0, kWidth = 8.0;  // the emitter's columns at time 0
 constexpr double kShift = 8.0;                // columns the camera pans over the shutter
 constexpr double kEmitterRows = 12.8;         // the emitter's height in pixels (0.8 at 16 px/unit)
 
-// The scene text; `pan` the camera's translation over the shutter (0: it stands still).
-std::string scene_text(double pan) {
+// The scene text; `pan` the camera's translation over the shutter (0: it stands still), `lens` a
+// thin lens focused behind the emitter (false: a pinhole).
+std::string scene_text(double pan, bool lens = false) {
   return "#version 3.7;\nglobal_settings { assumed_gamma 1.0 }\n#include \"ris.inc\"\n"
-         "camera { location <0, 0, 0> look_at <0, 0, 1> right x*4 angle 90 translate x*" +
+         "camera { location <0, 0, 0> look_at <0, 0, 1> right x*4 angle 90 " +
+         std::string(lens ? "aperture 0.4 focal_point <0, 0, 3> " : "") + "translate x*" +
          std::to_string(pan) + "*clock }\nRectLight(<0, 0, 1>, y*0.8, x*0.5, 1)\n";
 }
 
@@ -95,9 +98,9 @@ struct Render {
 };
 
 Render render(const std::string& program, const std::string& dir, const std::string& name,
-              double pan) {
+              double pan, bool lens = false) {
   const std::string scene = dir + "/" + name + ".pov", stem = dir + "/" + program + "_" + name;
-  std::ofstream(scene) << scene_text(pan);
+  std::ofstream(scene) << scene_text(pan, lens);
   const std::string cmd = "timeout -k 5 60 " + bin(program) + " --quiet --size " +
                           std::to_string(kW) + "x" + std::to_string(kH) + " --spp " +
                           std::to_string(kSpp) + " --threads 2 --seed 5 --out " + stem + ".pfm " +
@@ -155,9 +158,9 @@ TEST_CASE("every chapter blurs a panning camera like the others or says it rende
   const std::string dir = std::string(RIS_TEST_OUTPUT_DIR) + "/moving_camera";
   fs::remove_all(dir);
   fs::create_directories(dir);
-  // The chapters whose subject comes before the shutter (chapter 06): they render time 0 and warn.
+  // The chapters before the shutter (chapter 06): they render time 0 and warn.
   const std::set<std::string> time_zero{"ch01_ray_casting", "ch02_antialiasing",
-                                        "ch05_depth_of_field"};
+                                        "ch03_area_lights", "ch04_glossy", "ch05_depth_of_field"};
   const std::set<std::string> camera_paths{
       "ch03_area_lights",  "ch04_glossy",     "ch06_motion_blur", "ch07_mis",
       "ch08_path_tracing", "ch09_next_event", "ch10_path_mis",    "ch11_russian_roulette"};
@@ -199,26 +202,38 @@ TEST_CASE("every chapter blurs a panning camera like the others or says it rende
   if (blurred + warned == 0) WARN("no chapter program is built yet: nothing was rendered");
 }
 
-TEST_CASE("the chapters before the thin lens say they render an aperture as a pinhole", "[unit]") {
+TEST_CASE("the chapters before the thin lens render an aperture as a pinhole and say so",
+          "[analytic]") {
+  // The panning scene's still camera with a lens focused behind the emitter: the chapters before
+  // chapter 05 render the pinhole's image bit for bit (the still camera's, z-tested above) and warn;
+  // the others blur the emitter's edges, and do not warn.
   const std::string dir = std::string(RIS_TEST_OUTPUT_DIR) + "/moving_camera_lens";
   fs::remove_all(dir);
   fs::create_directories(dir);
-  const std::set<std::string> pinhole{"ch01_ray_casting", "ch02_antialiasing"};
+  const std::set<std::string> pinhole{"ch01_ray_casting", "ch02_antialiasing", "ch03_area_lights",
+                                      "ch04_glossy"};
   const std::string warning = "warning: the camera has an aperture";
+  int checked = 0;
   for (const auto& entry : fs::directory_iterator(RIS_BIN_DIR)) {
     const std::string program = entry.path().filename().string();
     if (!std::regex_match(program, std::regex("ch[0-9][0-9]_.*")) ||
         access(entry.path().c_str(), X_OK) != 0 || program == "ch00_monte_carlo")
       continue;
-    const std::string err = dir + "/" + program + ".err";
-    const int status = std::system(("timeout -k 5 60 " + bin(program) +
-                                    " --quiet --size 8x6 --spp 1 --threads 2 " + RIS_SOURCE_DIR +
-                                    "/scenes/dof.pov > /dev/null 2> " + err)
-                                       .c_str());
-    INFO(program << ": stderr:\n" << slurp(err));
-    REQUIRE(WIFEXITED(status));
-    REQUIRE(WEXITSTATUS(status) == 0);
-    CHECK((slurp(err).find(program + ": " + warning) != std::string::npos) ==
-          (pinhole.count(program) == 1));
+    const Render still = render(program, dir, "still", 0.0),
+                 lens = render(program, dir, "lens", 0.0, true);
+    INFO(program << ": exit " << still.status << " and " << lens.status << "; stderr:\n"
+                 << still.err << lens.err);
+    REQUIRE(still.status == 0);
+    REQUIRE(lens.status == 0);
+    ++checked;
+    CHECK(still.err.find(warning) == std::string::npos);
+    if (pinhole.count(program)) {
+      CHECK(lens.err.find(program + ": " + warning) != std::string::npos);
+      CHECK(lens.pfm == still.pfm);  // the pinhole, bit for bit
+    } else {
+      CHECK(lens.err.find(warning) == std::string::npos);
+      CHECK(lens.pfm != still.pfm);  // out of focus: the emitter's edges spread
+    }
   }
+  if (checked == 0) WARN("no chapter program is built yet: nothing was rendered");
 }

@@ -1,6 +1,7 @@
 // POV-Ray cross-check of whole images (label povray): cornell_box, soft_shadow and dof
-// rendered by POV-Ray 3.7 and by ch03_area_lights (direct light, with the thin lens where the
-// camera has one) agree within 1% where the pixels are lit. The comparison is the user's tool,
+// rendered by POV-Ray 3.7 and by ch03_area_lights (direct light; dof, whose thin lens chapter 03
+// renders as a pinhole, by ch07_mis --strategy light, the same estimator with the lens) agree
+// within 1% where the pixels are lit. The comparison is the user's tool,
 // tools/povray_compare.py (POV-Ray at docs/povray-semantics.md § 9's settings, luminance, lit
 // pixels only), run on 8 x 8 pixel blocks: per-pixel differences at this size are mostly the two
 // renderers' noise and their different antialiasing patterns at edges (at 4 x 4 blocks and a
@@ -16,7 +17,8 @@
 // cornell_box 0.47%, dof 0.88%.
 //
 // dof's far, dim, defocused floor reads 3-5% brighter in ris. The tests at the end settle who is
-// right: ch03 matches an independent double-precision quadrature of the thin lens there, and
+// right: ch03's direct light through the thin lens matches an independent double-precision
+// quadrature of the thin lens there, and
 // POV-Ray is dark for two reasons of its own (chapters/05_depth_of_field/README.md): its focal blur
 // samples every pixel 1/32 px up and to the left (TracePixel::TraceRayWithFocalBlur adds
 // (Jitter2d - 0.5) / 16 with Jitter2d in [-1/2, 1/2]), and at blur_samples 64 its fixed lens
@@ -53,11 +55,12 @@ struct Crosscheck {
   double mean_relative_difference, ratio_of_sums, lit_blocks;
 };
 
-Crosscheck crosscheck(const std::string& scene, const std::string& extra_options) {
+Crosscheck crosscheck(const std::string& scene, const std::string& extra_options,
+                      const std::string& program = "ch03_area_lights") {
   const std::string json =
       std::string(RIS_TEST_OUTPUT_DIR) + "/povray_crosscheck_" + scene + ".json";
   const std::string cmd = "python3 " RIS_SOURCE_DIR "/tools/povray_compare.py " +
-                          ris::test::bin("ch03_area_lights") + " " RIS_SOURCE_DIR "/scenes/" +
+                          ris::test::bin(program) + " " RIS_SOURCE_DIR "/scenes/" +
                           scene + ".pov --size 128x96 --aa 4 --spp 256 --block 8 --json " + json +
                           " " + extra_options;
   INFO(cmd);
@@ -87,9 +90,10 @@ TEST_CASE("cornell_box in ch03 and in POV-Ray differ by under 1 percent where li
                    "--mask-emitters 4 --pov-declare RisTiles=16 --pov-declare RisLightlets=1"));
 }
 
-TEST_CASE("dof in ch03 with its thin lens and in POV-Ray differ by under 1 percent where lit",
-          "[povray][ch03][ch05]") {
-  check(crosscheck("dof", ""));
+TEST_CASE("dof in ch07 with light sampling and its thin lens and in POV-Ray differ by under 1 percent",
+          "[povray][ch07]") {
+  // ch03's estimator (light sampling, solid angle) with the lens: chapter 03 renders the pinhole.
+  check(crosscheck("dof", "-- --strategy light --light-sampling solid-angle", "ch07_mis"));
 }
 
 namespace {
@@ -167,8 +171,8 @@ constexpr double kPovBlurShift = -1.0 / 32;
 
 }  // namespace
 
-TEST_CASE("ch03 through the thin lens matches a quadrature on the far dof floor",
-          "[analytic][ch03][ch05]") {
+TEST_CASE("ch03's direct light through ch05's thin lens matches a quadrature on the far dof floor",
+          "[analytic][ch05]") {
   ris::LoadOptions o;
   o.image_width = kW;
   o.image_height = kH;
@@ -177,7 +181,8 @@ TEST_CASE("ch03 through the thin lens matches a quadrature on the far dof floor"
   REQUIRE(scene.camera.has_lens());
   const ris::Lights lights(scene, ris::LightSamplingMode::SolidAngle);
   const ris::World world(scene, 2);
-  const ris::ch03::DirectLighting integrator{world, lights, ris::camera_rays(scene, kW, kH), 1};
+  const ris::ch03::DirectLighting integrator{
+      world, lights, ris::camera_rays(scene, kW, kH, ris::CameraEffects::of_chapter(5)), 1};
   ris::RenderSettings rs;
   rs.spp = 256;
   rs.threads = 2;

@@ -18,6 +18,11 @@ the solution.
 Searched: the C++ sources of chapters/, common/ and bench/. The tests are not: their oracles are
 independent computations of what a region computes, by design, and a student may read them.
 
+A repeat in other words escapes that search. For the regions whose computation is one short
+formula that other code is tempted to write again (the camera's), PARAPHRASES gives that formula
+as a pattern over the same normalised statements: a statement of the copy outside the region that
+matches it is a leak too (the region's function is the only place its computation happens).
+
 A repeat that stays is listed in KNOWN (tests/exercise_repeats.txt), `path | region | why`, so
 that the check still fails on any other; an entry that no longer matches fails too.
 """
@@ -38,6 +43,16 @@ BLANKS_RE = re.compile(r"\s+")
 MEMBER_RE = re.compile(r"\b([A-Za-z][A-Za-z0-9_]*?)_\b")
 IDIOM_RE = re.compile(r"\.(get_1d|get_2d|next_double|next_float)\(|^for\(")
 LABEL_RE = re.compile(r"^(case[^:]*(::[A-Za-z_][A-Za-z0-9_]*)*:|default:)+")
+# region: (pattern over a normalised statement, what it computes)
+PARAPHRASES = {
+    "camera_ray-1": (re.compile(r"\*([A-Za-z_][A-Za-z0-9_]*\.)?right\+.*\*([A-Za-z_][A-Za-z0-9_]*\.)?up\b"),
+                     "the film offset u R + v U"),
+    "camera_ray-2": (re.compile(r"normalize\(([A-Za-z_][A-Za-z0-9_]*\.)?direction\+"),
+                     "the pinhole direction D + F, normalised"),
+    "thin_lens_ray": (re.compile(r"focal_distance/glm::dot\("),
+                      "the pinhole ray's point on the plane of focus"),
+    "shutter_time": (re.compile(r"get_1d\(SampleUse::Time\)"), "the shutter's uniform time"),
+}
 
 
 def code_of(line):
@@ -74,6 +89,11 @@ def solution_lines(text, region):
 def leaks_in(path, text, region, wanted):
     """(line number, solution statement) of every leak of `region` in one file of the copy."""
     code = statements(text.split("\n"))
+    if region.name in PARAPHRASES:
+        pattern = PARAPHRASES[region.name][0]
+        found = [(k, c) for k, c in code if pattern.search(c)]
+        if found:
+            return found
     found = []
     for i, (k, c) in enumerate(code):
         if c not in wanted:
@@ -122,7 +142,7 @@ def leak_errors(root, files, regions):
             continue
         student = strip_text(text, by_file[path]) if path in by_file else text
         for name, (r, lines) in sorted(wanted.items()):
-            hits = leaks_in(path, student, r, lines) if lines else []
+            hits = leaks_in(path, student, r, lines) if lines or name in PARAPHRASES else []
             if hits and (path, name) in known:
                 seen.add((path, name))
             elif hits:

@@ -376,7 +376,8 @@ inline float estimate(const Sample& s, float* beta) {
 def leaks(c):
     """A region's solution lines found outside it in the copy: two of them together, or one long
     line; one short formula alone, idioms and the region itself are not a leak; the list of the
-    repeats that stay silences one and goes stale when it matches nothing."""
+    repeats that stay silences one and goes stale when it matches nothing; a paraphrase of a
+    camera region is a leak too."""
     def errors_of(sources):
         with tempfile.TemporaryDirectory() as root:
             write_tree(root, dict(sources, **{"chapters/01_x/est.hpp": LEAK_REGION}))
@@ -402,6 +403,15 @@ def leaks(c):
     c.expect(len(stale) == 1 and "no longer repeated" in stale[0], f"a stale entry: {stale}")
     bad = errors_of({REPEATS_FILE: "common/g.cpp | estimate\n"})
     c.expect(len(bad) == 1 and "want 'path | region | why'" in bad[0], f"a malformed line: {bad}")
+    # A paraphrase (exercise_leaks.PARAPHRASES): the shutter's time drawn in other words.
+    shutter = ("float shutter_time(Sampler& sampler) {\n  float t = 0;\n"
+               "  // BEGIN EXERCISE ch06/shutter_time\n  t = sampler.get_1d(SampleUse::Time);\n"
+               "  // END EXERCISE\n  return t;\n}\n")
+    c.expect(errors_of({"common/t.cpp": shutter}) == [], "the shutter region alone: no leak")
+    again = errors_of({"common/t.cpp": shutter,
+                       "common/u.cpp": "  c.time = s.get_1d(SampleUse::Time);  // the same\n"})
+    c.expect(len(again) == 1 and "common/u.cpp:1" in again[0] and "region shutter_time" in again[0],
+             f"the shutter's time drawn in other words outside its region: one leak: {again}")
 
 
 def self_test():

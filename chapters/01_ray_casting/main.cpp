@@ -25,15 +25,14 @@ int main(int argc, char** argv) {
     cli.parse(argc, argv);
     if (!opt.spp_given) opt.spp = 1;  // ray casting: one sample per pixel by default
 
-    ris::ChapterRun run(program, opt);
+    ris::ChapterRun run(program, opt, ris::CameraEffects::of_chapter(1));
     if (!run.load_scene()) return 2;
     run.build_world();
     const ris::Scene& scene = run.scene();
 
     const ris::ch01::RayCaster caster{
         run.world(),
-        run.camera_rays(
-            {.lens = false, .shutter = false}),  // the lens is chapter 05, the shutter chapter 06
+        run.camera_rays(),  // a pinhole at time 0: the lens is chapter 05, the shutter chapter 06
         *ris::ch01::parse_aov(aov_name),
         pixel_name == "centre" ? ris::ch01::PixelSampling::Centre : ris::ch01::PixelSampling::Area};
 

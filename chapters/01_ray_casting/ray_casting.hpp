@@ -12,8 +12,9 @@
 //
 // Simulated here: nothing of the sampled effects. The camera is the pinhole (or orthographic)
 // camera at shutter time 0: no lens sample even when the scene has an aperture (depth of field is
-// chapter 05) and no time sample even when something moves (motion blur is chapter 06); the
-// program says so in a warning (common/camera/camera_sample.hpp, which draws neither sample here).
+// chapter 05) and no time sample even when something moves (motion blur is chapter 06): the camera
+// and every shape as they are at clock = 0. The program says so in a warning
+// (common/camera/camera_sample.hpp: CameraEffects::of_chapter(1) draws neither sample).
 #pragma once
 
 #include <optional>
@@ -58,24 +59,10 @@ inline Vec2 pixel_position(int px, int py, PixelSampling mode, Sampler& sampler)
 //     F = (u/W - 1/2) R + (1/2 - v/H) U      (u right, v down, row 0 at the top)
 // A pinhole ray leaves `location` in direction D + F; an orthographic ray leaves location + F in
 // direction D. The direction is returned normalised, so hit.t is the distance along the ray.
-inline Ray camera_ray(const CameraDesc& cam, int width, int height, Vec2 film_pos) {
-  // BEGIN EXERCISE camera_ray
-  // Compute the film offset F, then the ray of the camera's projection (unit direction, time 0).
-  const Vec3 film = (film_pos.x / static_cast<float>(width) - 0.5f) * cam.right +
-                    (0.5f - film_pos.y / static_cast<float>(height)) * cam.up;
-  Ray ray;
-  if (cam.projection == CameraDesc::Projection::Orthographic) {
-    ray.origin = cam.location + film;
-    ray.dir = glm::normalize(cam.direction);
-  } else {
-    ray.origin = cam.location;
-    ray.dir = glm::normalize(cam.direction + film);
-  }
-  ray.tmax = kInfinity;
-  ray.time = 0.0f;
-  return ray;
-  // END EXERCISE
-}
+//
+// The exercise camera_ray is this ray, in common/camera/camera_ray.cpp because every chapter's
+// camera builds its rays with it: part 1, film_offset, computes F; part 2, camera_ray, the ray of
+// the camera's projection through it (unit direction, time 0). RayCaster below calls it.
 
 // The eye light: a light at the eye, so every visible point is lit head-on from the viewer's
 // direction wo = -d. A Lambertian surface of reflectance rho then shows L = rho |cos theta| with
@@ -110,15 +97,13 @@ inline Rgb shade(const SurfaceHit& h, const Ray& ray, Aov aov) {
 // filter).
 struct RayCaster {
   const World& world;
-  CameraRays camera;  // without lens and shutter: camera_rays(scene, w, h, {.lens = false, .shutter
-                      // = false})
+  CameraRays camera;  // a pinhole at time 0: camera_rays(scene, w, h, CameraEffects::of_chapter(1))
   Aov aov = Aov::Shaded;
   PixelSampling pixel = PixelSampling::Area;
 
   Rgb operator()(int px, int py, ThreadContext& ctx) const {
     const Vec2 film_pos = pixel_position(px, py, pixel, ctx.sampler);
-    const CameraSample c = camera.sample(ctx.sampler);
-    const Ray ray = camera_ray(c.camera, camera.width, camera.height, film_pos);
+    const Ray ray = camera_ray(camera.camera, camera.width, camera.height, film_pos);
     ++ctx.rays;
     SurfaceHit hit;
     if (!world.intersect(ray, &hit)) return Rgb(0.0f);  // POV-Ray's default background: black

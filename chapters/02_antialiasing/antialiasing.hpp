@@ -64,7 +64,7 @@ struct PixelIntegral {
 struct SceneRadiance {
   const World& world;
   CameraRays
-      camera;  // a pinhole at time 0: camera_rays(scene, w, h, {.lens = false, .shutter = false})
+      camera;  // a pinhole at time 0: camera_rays(scene, w, h, CameraEffects::of_chapter(2))
 
   Rgb operator()(Vec2 film_pos, ThreadContext& ctx) const {
     const Ray ray = camera.ray(film_pos, ctx.sampler);

@@ -24,7 +24,7 @@ int main(int argc, char** argv) {
     cli.add_render_options(&opt);
     cli.parse(argc, argv);
 
-    ris::ChapterRun run(program, opt);
+    ris::ChapterRun run(program, opt, ris::CameraEffects::of_chapter(2));
     if (!run.load_scene()) return 2;
     run.build_world();
 
@@ -32,7 +32,7 @@ int main(int argc, char** argv) {
     const ris::SamplerKind sampler = *ris::parse_sampler_kind(sampler_name);
     const ris::ch02::SceneAntialiaser antialiaser{
         // Only the pixel integral: the lens is chapter 05, the shutter chapter 06.
-        ris::ch02::SceneRadiance{run.world(), run.camera_rays({.lens = false, .shutter = false})},
+        ris::ch02::SceneRadiance{run.world(), run.camera_rays()},
         filter};
 
     ris::ChapterOutput out = run.output();

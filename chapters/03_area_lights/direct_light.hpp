@@ -30,8 +30,9 @@
 // be reached by a light sample (f is a Dirac delta, the chance that a sampled wi hits it is 0), so
 // they contribute nothing to direct light here; they arrive with BSDF sampling in ch04, ch07, ch10.
 //
-// The camera ray is the scene's camera (pinhole or orthographic; a thin lens only when the camera
-// has an aperture, a time sample only when something moves: DESIGN.md promise 3).
+// The camera ray is the scene's pinhole (or orthographic) camera at shutter time 0: depth of field
+// (chapter 05) and motion blur (chapter 06) come later; a scene that calls for them is rendered
+// without them, with a warning (CameraEffects::of_chapter(3), common/camera/camera_sample.hpp).
 #pragma once
 
 #include <cstdint>
@@ -78,7 +79,7 @@ inline Rgb direct_light(const World& world, const Lights& lights, const SurfaceH
 struct DirectLighting {
   const World& world;
   const Lights& lights;
-  CameraRays camera;  // a lens point and a shutter time where the scene calls for them
+  CameraRays camera;  // a pinhole at time 0: camera_rays(scene, w, h, CameraEffects::of_chapter(3))
   int light_samples = 1;
   FilterKind filter = FilterKind::Box;
 

@@ -26,20 +26,19 @@ int main(int argc, char** argv) {
     cli.add_light_selection(&opt);
     cli.parse(argc, argv);
 
-    ris::ChapterRun run(program, opt);
+    ris::ChapterRun run(program, opt, ris::CameraEffects::of_chapter(3));
     if (!run.load_scene()) return 2;
     if (!run.load_lights(ris::parse_light_sampling_mode(mode_name), "light nothing in direct light"))
       return 2;
     run.build_world();
-    const ris::Scene& scene = run.scene();
 
     const ris::ch03::DirectLighting integrator{run.world(), run.lights(), run.camera_rays(),
                                                light_samples};
 
     ris::ChapterOutput out = run.output();
-    // What was simulated: the scene's lights (only when there is something to sample) and the
-    // camera effects it calls for. Glossy shows as Phong direct light; mirrors and glass do not.
-    ris::Effects simulated = scene.effects;
+    // What was simulated: the scene's lights (only when there is something to sample); of the
+    // camera, the pinhole at time 0. Glossy shows as Phong direct light; mirrors and glass do not.
+    ris::Effects simulated = run.effects();
     simulated.specular = false;
     if (run.lights().empty())
       simulated.area_lights = simulated.point_lights = simulated.emissive_surfaces = simulated.glossy = false;

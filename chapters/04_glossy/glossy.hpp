@@ -127,12 +127,12 @@ Rgb bsdf_sampling_estimate(const SurfaceHit& hit, const Bsdf& bsdf, const Vec3& 
   // END EXERCISE
 }
 
-// The chapter's pixel sample: the camera ray (box filter; a lens sample only with an aperture, a
-// time sample and the camera at that time only when something moves), then emission +
+// The chapter's pixel sample: the camera ray (box filter; the pinhole at shutter time 0, depth of
+// field and motion blur being chapters 05 and 06: CameraEffects::of_chapter(4)), then emission +
 // BSDF-sampled reflection at every vertex of the delta chain.
 struct GlossyRadiance {
   const World& world;
-  CameraRays camera;  // a lens point and a shutter time where the scene calls for them
+  CameraRays camera;  // a pinhole at time 0: camera_rays(scene, w, h, CameraEffects::of_chapter(4))
   BsdfSampling strategy = BsdfSampling::Lobe;
   int bsdf_samples = 1;
 

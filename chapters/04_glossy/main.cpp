@@ -40,10 +40,9 @@ int main(int argc, char** argv) {
     cli.parse(argc, argv);
     if (cli.given("max-depth") && !cli.given("branch")) branch = 1;
 
-    ris::ChapterRun run(program, opt);
+    ris::ChapterRun run(program, opt, ris::CameraEffects::of_chapter(4));
     if (!run.load_scene()) return 2;
     run.build_world();
-    const ris::Scene& scene = run.scene();
 
     const ris::ch04::BsdfSampling strategy = *ris::ch04::parse_bsdf_sampling(sampling_name);
     const ris::CameraRays camera = run.camera_rays();
@@ -52,7 +51,7 @@ int main(int argc, char** argv) {
 
     ris::ChapterOutput out = run.output();
     // Point lights are delta lights: BSDF rays never hit them (chapter 07 samples them).
-    ris::Effects simulated = scene.effects;
+    ris::Effects simulated = run.effects();
     simulated.point_lights = false;
     out.effects = simulated.names();
     out.strategy = [&](ris::JsonWriter& j) {

@@ -23,13 +23,13 @@ int main(int argc, char** argv) {
     cli.add_render_options(&opt);
     cli.parse(argc, argv);
 
-    ris::ChapterRun run(program, opt);
+    ris::ChapterRun run(program, opt, ris::CameraEffects::of_chapter(5));
     if (!run.load_scene()) return 2;
     run.build_world();
 
     // The lens; the camera at shutter time 0: motion blur is chapter 06.
     const ris::ch05::DepthOfField dof{
-        ris::ch05::LensRadiance{run.world(), run.camera_rays({.lens = true, .shutter = false})},
+        ris::ch05::LensRadiance{run.world(), run.camera_rays()},
         *ris::parse_filter_kind(filter_name)};
 
     const ris::CameraDesc& cam = dof.radiance.camera.camera;

@@ -37,32 +37,19 @@
 
 namespace ris::ch05 {
 
-// The thin-lens camera ray through film position film_pos (continuous pixel coordinates) from lens
-// sample lens_u in [0,1)^2. Without a lens: the pinhole ray (lens_u ignored).
-inline Ray thin_lens_ray(const CameraDesc& cam, int width, int height, Vec2 film_pos, Vec2 lens_u) {
-  if (!cam.has_lens()) return generate_ray(cam, width, height, film_pos, Vec2(0.0f), 0.0f);
-  Ray ray;
-  // BEGIN EXERCISE thin_lens_ray
-  // The pinhole ray d (through the lens centre) meets the plane of focus, perpendicular to the view
-  // direction D at distance f_d, at p_focus = location + d f_d / (d . D/|D|). The ray from the lens
-  // point l to p_focus sees p_focus whatever l is: the plane of focus is sharp.
-  const Vec3 d = film_direction(cam, width, height, film_pos);
-  const Vec3 view = glm::normalize(cam.direction);
-  const Vec3 p_focus = cam.location + d * (cam.focal_distance / glm::dot(d, view));
-  const Vec3 lens = lens_point(cam, lens_u);
-  ray.origin = lens;
-  ray.dir = glm::normalize(p_focus - lens);
-  // END EXERCISE
-  return ray;
-}
+// The exercise thin_lens_ray is the thin-lens camera ray through film position film_pos (continuous
+// pixel coordinates) from lens sample lens_u in [0,1)^2: the pinhole ray through the lens centre
+// (film_direction, chapter 01's camera) meets the plane of focus in p_focus, and the ray runs from
+// the lens point (lens_point: the concentric map above) to p_focus. It is in
+// common/camera/thin_lens.cpp because every chapter that simulates the lens builds its rays with
+// it (common/camera/camera.cpp's generate_ray); LensRadiance below calls it.
 
 // L(x, l) of the scene, given the film position; draws the lens sample only when the camera has a
 // lens (CameraRays::sample; no shutter time: motion blur is chapter 06). Tests call it with their
 // own film positions.
 struct LensRadiance {
   const World& world;
-  CameraRays
-      camera;  // the lens where the camera has one, no shutter: {.lens = true, .shutter = false}
+  CameraRays camera;  // the lens where the camera has one, no shutter: CameraEffects::of_chapter(5)
 
   Rgb operator()(Vec2 film_pos, ThreadContext& ctx) const {
     const CameraSample c = camera.sample(ctx.sampler);

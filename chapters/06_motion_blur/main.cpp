@@ -24,7 +24,7 @@ int main(int argc, char** argv) {
     cli.add_render_options(&opt);
     cli.parse(argc, argv);
 
-    ris::ChapterRun run(program, opt);
+    ris::ChapterRun run(program, opt, ris::CameraEffects::of_chapter(6));
     if (!run.load_scene()) return 2;
     run.build_world();
     const ris::Scene& scene = run.scene();

@@ -8,8 +8,9 @@
 // gets a time t uniform over the shutter from the sampler's Time dimension; the camera is evaluated
 // at t (a moving camera), the ray carries t and World intersects every moving shape where it is at
 // t. Every other chapter that simulates the shutter draws the same sample through the camera
-// sample of common/camera/camera_sample.hpp (CameraRays), so chapters 03 on blur a moving camera
-// and moving shapes as this one does (tests/test_moving_camera.cpp).
+// sample of common/camera/camera_sample.hpp (CameraRays), so chapters 07 on blur a moving camera
+// and moving shapes as this one does (tests/test_moving_camera.cpp); the chapters before this one
+// render a moving scene at shutter time 0.
 //
 // What it does to the image (docs/analytic-oracles.md § A.8): an emitter of width w sliding
 // by D over the shutter covers each pixel for a fraction of the time, and the pixel's value is that
@@ -18,7 +19,7 @@
 //
 // Chapter 06 is everything distribution ray tracing has so far: the pixel filter of chapter 02
 // (filter importance sampling, weight 1), the thin lens of chapter 05 when the camera has an
-// aperture (common generate_ray; the same lens map), and the shutter. Each is sampled only when the
+// aperture (common/camera's generate_ray: thin_lens_ray), and the shutter. Each is sampled only when the
 // scene calls for it: a static scene draws no time, a pinhole camera no lens point, and costs no
 // more than chapter 02 (bench/bench_effects.cpp). Shading is kept at chapter 02's first-hit eye
 // light (rho |cos theta| + Le, black background); light transport arrives in chapters 03 and 10.
@@ -36,32 +37,20 @@
 
 namespace ris::ch06 {
 
-// The shutter time of one camera ray, uniform over the open shutter [0, 1], and the camera as it is
-// at that time. Draws the Time dimension; call it only when the scene moves.
-inline float shutter_time(const Scene& scene, Sampler& sampler, CameraDesc* camera) {
-  float t = 0.0f;
-  // BEGIN EXERCISE shutter_time
-  // One uniform time per ray (the shutter is a box filter in time: weight 1 over [0, 1]); the
-  // camera is placed where it is at that instant.
-  t = sampler.get_1d(SampleUse::Time);
-  *camera = scene.camera_at_time(t);
-  // END EXERCISE
-  return t;
-}
+// The exercise shutter_time is the time of one camera ray, uniform over the open shutter [0, 1]
+// (the sampler's Time dimension), and the camera as it is at that time (Scene::camera_at_time). It
+// is in common/camera/shutter_time.cpp because every chapter that simulates the shutter draws its
+// times with it (CameraRays::at_shutter_time); ShutterRadiance below draws one per camera ray.
 
 // L(x, l, t) of the scene for a film position: a time only when something moves (shutter_time),
-// a lens point only when the camera has a lens (what CameraRays::sample draws, with this chapter's
-// own time).
+// then a lens point only when the camera has a lens (CameraRays::sample draws both).
 struct ShutterRadiance {
   const World& world;
   CameraRays camera;  // camera_rays(scene, w, h): the lens and the shutter where the scene has them
 
   Rgb operator()(Vec2 film_pos, ThreadContext& ctx) const {
-    Sampler& s = ctx.sampler;
-    CameraDesc cam = camera.camera;
-    const float t = camera.shutter ? shutter_time(*camera.scene, s, &cam) : 0.0f;
-    const Vec2 lens_u = camera.lens ? s.get_2d(SampleUse::Lens) : Vec2(0.5f);
-    const Ray ray = generate_ray(cam, camera.width, camera.height, film_pos, lens_u, t);
+    const CameraSample c = camera.sample(ctx.sampler);  // shutter_time, then the lens point
+    const Ray ray = generate_ray(c.camera, camera.width, camera.height, film_pos, c.lens, c.time);
     ++ctx.rays;
     SurfaceHit hit;
     if (!world.intersect(ray, &hit)) return Rgb(0.0f);

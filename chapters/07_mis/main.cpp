@@ -60,7 +60,7 @@ int main(int argc, char** argv) {
                                              : ris::ch07::Strategy::Mis;
     mis.params.heuristic = *ris::parse_heuristic(heuristic_name);
 
-    ris::ChapterRun run(program, opt);
+    ris::ChapterRun run(program, opt, ris::CameraEffects::of_chapter(7));
     if (!run.load_scene()) return 2;
     if (!run.load_lights(ris::parse_light_sampling_mode(sampling_name),
                          mis.strategy != ris::ch07::Strategy::Bsdf ? "are seen by BSDF samples only" : ""))
@@ -76,7 +76,7 @@ int main(int argc, char** argv) {
 
     ris::ChapterOutput out = run.output();
     // Delta lights are reached only by light samples: BSDF sampling alone does not simulate them.
-    ris::Effects simulated = scene.effects;
+    ris::Effects simulated = run.effects();
     if (mis.n_light() == 0 || lights.empty()) simulated.point_lights = false;
     out.effects = simulated.names();
     out.strategy = [&](ris::JsonWriter& j) {

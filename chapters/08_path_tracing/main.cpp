@@ -79,7 +79,7 @@ int main(int argc, char** argv) {
     });
     cli.parse(argc, argv);
 
-    ris::ChapterRun run(program, opt, {per_bounce ? max_depth + 2 : 1});
+    ris::ChapterRun run(program, opt, ris::CameraEffects::of_chapter(8), {per_bounce ? max_depth + 2 : 1});
     if (!run.load_scene()) return 2;
     const ris::Scene& scene = run.scene();
     bool area_lights = false;
@@ -123,7 +123,7 @@ int main(int argc, char** argv) {
           files.add_image(bounce_path(o, static_cast<int>(j)), bounce_films[j]->mean_image());
     };
     // What was simulated: everything a BSDF-sampled path can reach; never the delta lights.
-    ris::Effects simulated = scene.effects;
+    ris::Effects simulated = run.effects();
     simulated.area_lights = area_lights;
     simulated.point_lights = false;
     out.effects = simulated.names();

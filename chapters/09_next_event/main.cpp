@@ -29,18 +29,17 @@ int main(int argc, char** argv) {
     cli.add_light_selection(&opt);
     cli.parse(argc, argv);
 
-    ris::ChapterRun run(program, opt);
+    ris::ChapterRun run(program, opt, ris::CameraEffects::of_chapter(9));
     if (!run.load_scene()) return 2;
     if (!run.load_lights(ris::parse_light_sampling_mode(mode_name), "are found by BSDF sampling only"))
       return 2;
     run.build_world();
-    const ris::Scene& scene = run.scene();
 
     const ris::ch09::NextEventTracer tracer{run.world(), run.lights(), run.camera_rays(),
                                             max_depth};
 
     ris::ChapterOutput out = run.output();
-    out.effects = scene.effects.names();  // every effect: its camera, lights and materials
+    out.effects = run.effects().names();  // every effect: its camera, lights and materials
     out.strategy = [&](ris::JsonWriter& j) {
       j.key("sampling").value("nee");
       j.key("max_depth").value(max_depth);

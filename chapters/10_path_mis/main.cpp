@@ -36,17 +36,16 @@ int main(int argc, char** argv) {
     cli.parse(argc, argv);
     mis.heuristic = *ris::parse_heuristic(heuristic_name);
 
-    ris::ChapterRun run(program, opt);
+    ris::ChapterRun run(program, opt, ris::CameraEffects::of_chapter(10));
     if (!run.load_scene(true)) return 2;  // true: ch10 simulates an environment (background)
     if (!run.load_lights(ris::parse_light_sampling_mode(light_sampling), "are found by BSDF rays alone"))
       return 2;
     run.build_world();
-    const ris::Scene& scene = run.scene();
 
     const ris::ch10::PathMis path{run.world(), run.lights(), run.camera_rays(), max_depth, mis};
 
     ris::ChapterOutput out = run.output();
-    out.effects = scene.effects.names();  // every effect of every scene
+    out.effects = run.effects().names();  // every effect of every scene
     out.strategy = [&](ris::JsonWriter& j) {
       j.key("max_depth").value(max_depth);
       j.key("heuristic").value(heuristic_name);

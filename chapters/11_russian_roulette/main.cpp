@@ -78,12 +78,11 @@ int main(int argc, char** argv) {
     });
     cli.parse(argc, argv);
 
-    ris::ChapterRun run(program, opt);
+    ris::ChapterRun run(program, opt, ris::CameraEffects::of_chapter(11));
     if (!run.load_scene()) return 2;
     if (!run.load_lights(ris::parse_light_sampling_mode(light_sampling), "are found by BSDF rays alone"))
       return 2;
     run.build_world();
-    const ris::Scene& scene = run.scene();
 
     ris::RouletteParams rp;
     rp.mode = *ris::parse_roulette_mode(rr_name);
@@ -116,7 +115,7 @@ int main(int argc, char** argv) {
     r.interrupted = r.interrupted || pilot_result.interrupted;
 
     ris::ChapterOutput out = run.output();
-    ris::Effects simulated = scene.effects;  // point lights only when there are lights to sample
+    ris::Effects simulated = run.effects();  // point lights only when there are lights to sample
     if (run.lights().empty()) simulated.point_lights = false;
     out.effects = simulated.names();
     std::vector<float> deltas;

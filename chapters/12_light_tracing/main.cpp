@@ -95,7 +95,7 @@ int measure_patch(const ris::ChapterRun& run, const std::string& estimator) {
   const ris::ch12::PatchFlux flux = ris::ch12::patch_flux_of(film, gather ? patch.area : 1.0);
 
   ris::ChapterOutput out = run.output();
-  ris::Effects simulated = scene.effects;  // the lights and the shutter: nothing scatters, no lens
+  ris::Effects simulated = run.effects();  // the lights and the shutter: nothing scatters, no lens
   simulated.depth_of_field = simulated.glossy = simulated.specular = false;
   out.effects = simulated.names();
   out.strategy = [&](ris::JsonWriter& j) {
@@ -152,7 +152,7 @@ int main(int argc, char** argv) {
                                                            ? ris::ch12::CameraConnectionMode::LensHit
                                                            : ris::ch12::CameraConnectionMode::Vertex;
 
-    ris::ChapterRun run(program, opt, {1, ris::Film::Splats::Yes});
+    ris::ChapterRun run(program, opt, ris::CameraEffects::of_chapter(12), {1, ris::Film::Splats::Yes});
     if (!run.load_scene()) return 2;
     // (Emitters Lights cannot sample are refused by unsupported() below: no warning needed.)
     if (!run.load_lights(ris::LightSamplingMode::Area, "")) return 2;

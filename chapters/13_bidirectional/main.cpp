@@ -131,7 +131,7 @@ int main(int argc, char** argv) {
     // as if all held splats: an upper bound).
     const int strategy_films =
         strategies_out.empty() ? 0 : 2 * ris::ch13::StrategyImages::count(o.max_depth);
-    ris::ChapterRun run(program, opt, {1 + strategy_films, ris::Film::Splats::Yes});
+    ris::ChapterRun run(program, opt, ris::CameraEffects::of_chapter(13), {1 + strategy_films, ris::Film::Splats::Yes});
     if (!run.load_scene()) return 2;
     if (!run.load_lights(ris::parse_light_sampling_mode(light_sampling),
                          "are found by the camera subpaths alone"))
@@ -171,7 +171,7 @@ int main(int argc, char** argv) {
     if (images && !write_strategy_images(program, strategies_out, *images, r.samples)) return 1;
 
     ris::ChapterOutput out = run.output();
-    ris::Effects simulated = scene.effects;  // point lights only when there are lights to sample
+    ris::Effects simulated = run.effects();  // point lights only when there are lights to sample
     if (run.lights().empty()) simulated.point_lights = false;
     out.effects = simulated.names();
     out.strategy = [&](ris::JsonWriter& j) {

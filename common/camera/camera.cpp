@@ -2,21 +2,12 @@
 // cameras (docs/povray-semantics.md § 5; pbrt-v4 cameras.cpp for the thin lens and We).
 #include "common/camera/camera.hpp"
 
-#include "common/sampling.hpp"
-
 #include <cmath>
 #include <stdexcept>
 
 namespace ris {
 
 namespace {
-
-// (u/W - 0.5) R + (0.5 - v/H) U: the film offset of continuous pixel position (u, v) (§ 5).
-Vec3 film_offset(const CameraDesc& cam, int width, int height, Vec2 film_pos) {
-  float fu = film_pos.x / static_cast<float>(width) - 0.5f;
-  float fv = 0.5f - film_pos.y / static_cast<float>(height);
-  return fu * cam.right + fv * cam.up;
-}
 
 // Solves q = s D + a R + b U (Cramer's rule, in double: the vectors need not be orthogonal).
 // False when D, R, U are degenerate.
@@ -95,35 +86,10 @@ Vec3 film_direction(const CameraDesc& cam, int width, int height, Vec2 film_pos)
   return cam.direction + film_offset(cam, width, height, film_pos);
 }
 
-Vec3 lens_point(const CameraDesc& cam, Vec2 lens_u) {
-  if (!cam.has_lens()) return cam.location;
-  // POV-Ray's lens axes (JitterCameraRay): X = normalize(up x direction), Y = direction x X.
-  Vec3 ax = glm::normalize(glm::cross(cam.up, cam.direction));
-  Vec3 ay = glm::normalize(glm::cross(cam.direction, ax));
-  Vec2 disk = sample_concentric_disk(lens_u) * cam.lens_radius();
-  return cam.location + disk.x * ax + disk.y * ay;
-}
-
 Ray generate_ray(const CameraDesc& cam, int width, int height, Vec2 film_pos, Vec2 lens_u, float time) {
-  Ray ray;
+  Ray ray = cam.has_lens() ? thin_lens_ray(cam, width, height, film_pos, lens_u)
+                           : camera_ray(cam, width, height, film_pos);
   ray.time = time;
-  if (cam.projection == CameraDesc::Projection::Orthographic) {
-    ray.origin = cam.location + film_offset(cam, width, height, film_pos);
-    ray.dir = glm::normalize(cam.direction);
-    return ray;
-  }
-  Vec3 d = film_direction(cam, width, height, film_pos);
-  if (!cam.has_lens()) {
-    ray.origin = cam.location;
-    ray.dir = glm::normalize(d);
-    return ray;
-  }
-  // Thin lens: the pinhole ray meets the focal plane (perpendicular to D at focal_distance) at
-  // p_focus; the ray from the lens point through p_focus (pbrt-v4, "Modify ray for depth of field").
-  Vec3 axis = glm::normalize(cam.direction);
-  Vec3 p_focus = cam.location + d * (cam.focal_distance / glm::dot(d, axis));
-  ray.origin = lens_point(cam, lens_u);
-  ray.dir = glm::normalize(p_focus - ray.origin);
   return ray;
 }
 

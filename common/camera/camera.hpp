@@ -43,23 +43,37 @@ CameraDesc make_look_at_camera(const Vec3& location, const Vec3& look_at, const 
 CameraDesc make_orthographic_camera(const Vec3& location, const Vec3& direction, const Vec3& right,
                                     const Vec3& up);
 
-// The pinhole ray through film position (u, v): D + (u/W - 0.5) R + (0.5 - v/H) U (§ 5). For an
-// orthographic camera the rays are parallel to D and start at location + (u/W - 0.5) R +
-// (0.5 - v/H) U. Not normalised.
+// The film offset F = (u/W - 0.5) R + (0.5 - v/H) U of continuous pixel position (u, v) (§ 5):
+// chapter 01's exercise camera_ray, part 1 (camera_ray.cpp).
+Vec3 film_offset(const CameraDesc& cam, int width, int height, Vec2 film_pos);
+
+// The pinhole or orthographic ray through film position (u, v), POV-Ray's (§ 5): a pinhole ray
+// leaves `location` in direction D + F, an orthographic ray leaves location + F in direction D.
+// Unit direction, infinite tmax, time 0; a lens is ignored. Chapter 01's exercise camera_ray, part 2
+// (camera_ray.cpp).
+Ray camera_ray(const CameraDesc& cam, int width, int height, Vec2 film_pos);
+
+// The pinhole ray's direction through film position (u, v): D + F; for an orthographic camera the
+// rays are parallel to D (and start at location + F). Not normalised.
 Vec3 film_direction(const CameraDesc& cam, int width, int height, Vec2 film_pos);
 
 // The world position of lens sample lens_u in [0,1)^2: location + r (a X + b Y), where (a, b) is the
 // concentric-disk warp of lens_u (Shirley and Chiu 1997), r = aperture/4 and X = normalize(up x
 // direction), Y = normalize(direction x X) as in POV-Ray's JitterCameraRay. Without a lens it is
-// `location` and lens_u is ignored.
+// `location` and lens_u is ignored (thin_lens.cpp).
 Vec3 lens_point(const CameraDesc& cam, Vec2 lens_u);
+
+// The thin-lens ray through film position film_pos from lens sample lens_u (pbrt-v4 cameras.cpp,
+// "Modify ray for depth of field"): the pinhole ray meets the plane perpendicular to D at distance
+// focal_distance in a point p_focus; the ray runs from the lens point to p_focus, so every point of
+// that plane is sharp. Unit direction, time 0. Without a lens: camera_ray (lens_u ignored).
+// Chapter 05's exercise thin_lens_ray (thin_lens.cpp).
+Ray thin_lens_ray(const CameraDesc& cam, int width, int height, Vec2 film_pos, Vec2 lens_u);
 
 // The camera ray for film position film_pos (continuous pixel coordinates), lens sample lens_u
 // (ignored, and no lens sample needed, when !cam.has_lens()) and shutter time `time` in [0, 1]
 // (stored in the ray; a moving camera is evaluated at that time by the scene, which passes the
-// CameraDesc of that instant). Thin lens (pbrt-v4 cameras.cpp, "Modify ray for depth of field"):
-// the pinhole ray meets the plane perpendicular to D at distance focal_distance in a point p_focus;
-// the ray runs from the lens point to p_focus, so every point of that plane is sharp.
+// CameraDesc of that instant): thin_lens_ray with a lens, else camera_ray.
 // The returned direction has unit length; tmax is infinite.
 Ray generate_ray(const CameraDesc& cam, int width, int height, Vec2 film_pos, Vec2 lens_u, float time);
 

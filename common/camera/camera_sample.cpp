@@ -6,12 +6,7 @@ namespace ris {
 CameraSample CameraRays::at_shutter_time(Sampler& sampler) const {
   CameraSample c;
   c.camera = camera;
-  if (shutter && scene) {
-    // One uniform time per ray (the shutter is a box in time: weight 1 over [0, 1]), and the
-    // camera where it is then (chapter 06 derives it: shutter_time, its exercise).
-    c.time = sampler.get_1d(SampleUse::Time);
-    c.camera = scene->camera_at_time(c.time);
-  }
+  if (shutter && scene) c.time = shutter_time(*scene, sampler, &c.camera);
   return c;
 }
 

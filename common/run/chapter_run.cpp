@@ -15,8 +15,9 @@ double render_memory_bytes(const RenderOptions& o, const FilmUse& f) {
          images * sizeof(Rgb) * static_cast<double>(o.width) * o.height;
 }
 
-ChapterRun::ChapterRun(std::string program, const RenderOptions& options, FilmUse films)
-    : program_(std::move(program)), options_(options), films_(films) {}
+ChapterRun::ChapterRun(std::string program, const RenderOptions& options, CameraEffects camera,
+                       FilmUse films)
+    : program_(std::move(program)), options_(options), camera_(camera), films_(films) {}
 
 bool ChapterRun::load_scene(bool environment) {
   const double needed = render_memory_bytes(options_, films_), limit = memory_limit_bytes();
@@ -50,12 +51,19 @@ void ChapterRun::build_world() {
   for (const std::string& w : world_->warnings()) std::cerr << w << "\n";
 }
 
-CameraRays ChapterRun::camera_rays(CameraEffects simulated) const {
+CameraRays ChapterRun::camera_rays() const {
   std::vector<std::string> left_out;
   const CameraRays rays =
-      ris::camera_rays(scene(), options_.width, options_.height, simulated, &left_out);
+      ris::camera_rays(scene(), options_.width, options_.height, camera_, &left_out);
   for (const std::string& w : left_out) std::cerr << program_ << ": warning: " << w << "\n";
   return rays;
+}
+
+Effects ChapterRun::effects() const {
+  Effects e = scene().effects;
+  e.depth_of_field = e.depth_of_field && camera_.lens;
+  e.motion_blur = e.motion_blur && camera_.shutter;
+  return e;
 }
 
 ChapterOutput ChapterRun::output() const {

@@ -1,13 +1,13 @@
 // chapter_run: the steps every rendering chapter's main() takes after its command line, each one
 // named in main.cpp in the order it happens (DESIGN.md: "a chapter's main.cpp is short glue"):
 //
-//   ris::ChapterRun run(program, opt);
+//   ris::ChapterRun run(program, opt, ris::CameraEffects::of_chapter(9));  // what it simulates
 //   if (!run.load_scene()) return 2;                          // FILE:LINE:COL: error: ...
 //   if (!run.load_lights(mode, "are found by BSDF rays alone")) return 2;  // if it samples lights
 //   run.build_world();                                        // --ref (exit 2 if bad), the World
 //   const ris::ch09::NextEventTracer tracer{run.world(), run.lights(), run.scene().camera, ...};
 //   ris::ChapterOutput out = run.output();                    // load and build seconds filled in
-//   out.effects = run.scene().effects.names();                // what was simulated
+//   out.effects = run.effects().names();                      // what was simulated
 //   out.strategy = [&](ris::JsonWriter& j) { j.key("max_depth").value(max_depth); };
 //   return run.render_and_write(out, std::cref(tracer));      // 0, 1 (unwritable) or 130 (SIGINT)
 //
@@ -44,7 +44,10 @@ double render_memory_bytes(const RenderOptions& options, const FilmUse& films);
 
 class ChapterRun {
  public:
-  ChapterRun(std::string program, const RenderOptions& options, FilmUse films = {});
+  // `camera`: what the chapter simulates of the camera (CameraEffects::of_chapter(N) for chapter N:
+  // only the effects of chapters up to N).
+  ChapterRun(std::string program, const RenderOptions& options, CameraEffects camera,
+             FilmUse films = {});
   // The World refers to the Scene held here: the run stays where it was made.
   ChapterRun(const ChapterRun&) = delete;
   ChapterRun& operator=(const ChapterRun&) = delete;
@@ -64,10 +67,13 @@ class ChapterRun {
   //    warnings go to stderr.
   void build_world();
 
-  // 4. The camera rays of --size (common/camera/camera_sample.hpp), simulating what `simulated`
-  //    allows of what the scene calls for; each effect left out is a warning on stderr,
+  // 4. The camera rays of --size (common/camera/camera_sample.hpp), simulating what the chapter
+  //    simulates of what the scene calls for; each effect left out is a warning on stderr,
   //    "PROGRAM: warning: the camera has an aperture ...". After load_scene().
-  CameraRays camera_rays(CameraEffects simulated = {}) const;
+  CameraRays camera_rays() const;
+  // The scene's effects without the camera effects the chapter leaves out: where a chapter's
+  // stats "effects" start from. After load_scene().
+  Effects effects() const;
 
   const std::string& program() const { return program_; }
   const RenderOptions& options() const { return options_; }
@@ -93,6 +99,7 @@ class ChapterRun {
  private:
   std::string program_;
   const RenderOptions& options_;
+  CameraEffects camera_;
   FilmUse films_;
   double load_seconds_ = 0;
   std::optional<Scene> scene_;
