@@ -47,6 +47,7 @@
 #include <string>
 
 #include "common/bsdf/bsdf.hpp"
+#include "common/bsdf/delta_step.hpp"
 #include "common/camera/camera_sample.hpp"
 #include "common/image/filter.hpp"
 #include "common/lights/surface_radiance.hpp"
@@ -164,14 +165,10 @@ struct GlossyRadiance {
              bsdf_sampling_estimate(hit, reflect, wo, strategy, bsdf_samples, ctx,
                                     [&](const Ray& r) { return emission_seen(r, ctx); });
       if (!m.is_specular()) break;
-      const Bsdf delta(delta_lobes(m), hit.ns, hit.hit.ng);
-      BsdfSample s;
-      const Vec2 u = ctx.sampler.get_2d(SampleUse::Bsdf);
-      const float u_lobe = ctx.sampler.get_1d(SampleUse::Bsdf);
-      if (!delta.sample(wo, u, u_lobe, Transport::Radiance, &s)) break;
-      throughput *= s.weight;
+      Rgb weight;
+      if (!sample_delta_step(hit, wo, ctx.sampler, &weight, &ray)) break;
+      throughput *= weight;
       if (max_component(throughput) <= 0.0f) break;
-      ray = spawn_ray(hit.hit, s.wi);
     }
     return L;
   }
@@ -208,14 +205,11 @@ struct BranchingRadiance {
     if (smooth.has_non_delta())
       L += bsdf_sampling_estimate(hit, smooth, wo, strategy, branch, ctx,
                                   [&](const Ray& r) { return radiance(r, depth + 1, ctx); });
-    if (m.is_specular()) {
-      const Bsdf delta(delta_lobes(m), hit.ns, hit.hit.ng);
-      BsdfSample s;
-      const Vec2 u = ctx.sampler.get_2d(SampleUse::Bsdf);
-      const float u_lobe = ctx.sampler.get_1d(SampleUse::Bsdf);
-      if (delta.sample(wo, u, u_lobe, Transport::Radiance, &s) && max_component(s.weight) > 0.0f)
-        L += s.weight * radiance(spawn_ray(hit.hit, s.wi), depth + 1, ctx);
-    }
+    Rgb weight;
+    Ray next;
+    if (m.is_specular() && sample_delta_step(hit, wo, ctx.sampler, &weight, &next) &&
+        max_component(weight) > 0.0f)
+      L += weight * radiance(next, depth + 1, ctx);
     return L;
   }
 };

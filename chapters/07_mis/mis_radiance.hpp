@@ -6,6 +6,7 @@
 
 #include "chapters/07_mis/mis_direct.hpp"
 #include "common/bsdf/bsdf.hpp"
+#include "common/bsdf/delta_step.hpp"
 #include "common/camera/camera_sample.hpp"
 #include "common/image/filter.hpp"
 #include "common/lights/surface_radiance.hpp"
@@ -52,14 +53,10 @@ struct MisRadiance {
       const Bsdf smooth(smooth_lobes(m), hit.ns, hit.hit.ng);
       if (smooth.has_non_delta()) L += throughput * direct.estimate(hit, smooth, wo, ctx);
       if (!m.is_specular()) break;
-      const Bsdf delta(delta_lobes(m), hit.ns, hit.hit.ng);
-      BsdfSample bs;
-      const Vec2 u = ctx.sampler.get_2d(SampleUse::Bsdf);
-      const float u_lobe = ctx.sampler.get_1d(SampleUse::Bsdf);
-      if (!delta.sample(wo, u, u_lobe, Transport::Radiance, &bs)) break;
-      throughput *= bs.weight;
+      Rgb weight;
+      if (!sample_delta_step(hit, wo, ctx.sampler, &weight, &ray)) break;
+      throughput *= weight;
       if (max_component(throughput) <= 0.0f) break;
-      ray = spawn_ray(hit.hit, bs.wi);
     }
     return L;
   }
