@@ -1,9 +1,12 @@
 // Tests for common/camera: POV-Ray's ray generation (docs/povray-semantics.md § 5), the thin lens
 // and its circle of confusion (docs/analytic-oracles.md § A.7, § E), the inverse maps, and pinhole
-// importance.
+// importance; what a chapter's camera simulates (CameraEffects).
 #include "common/camera/camera.hpp"
+#include "common/camera/camera_sample.hpp"
 #include "common/rng.hpp"
+#include "common/sampler.hpp"
 #include "common/sampling.hpp"
+#include "common/scene/loader.hpp"
 
 #include <catch2/catch.hpp>
 
@@ -250,4 +253,38 @@ TEST_CASE("a degenerate look_at camera is an error", "[unit][ch01]") {
   CHECK_THROWS_AS(make_look_at_camera(Vec3(1), Vec3(1), Vec3(0, 1, 0), 40.0f, 1.0f), std::invalid_argument);
   CHECK_THROWS_AS(make_look_at_camera(Vec3(0), Vec3(0, 0, 1), Vec3(0, 1, 0), 180.0f, 1.0f),
                   std::invalid_argument);
+}
+
+TEST_CASE("chapter N samples the lens from chapter 05 on and the shutter from 06 on and names the rest",
+          "[unit]") {
+  // A camera with an aperture that pans over the shutter: every chapter's camera sample draws a
+  // lens point only from chapter 05 on, a time only from chapter 06 on, and names each effect it
+  // leaves out; before chapter 05 the ray is the pinhole ray of the camera at clock 0, bit for bit.
+  const Scene scene = load_scene_from_string(
+      "camera { location <0, 0, -5> look_at <0, 0, 0> aperture 0.4 focal_point <0, 0, 0> "
+      "translate x*clock }\nsphere { <0, 0, 0>, 1 texture { pigment { rgb 1 } } }\n",
+      "lens_and_pan.pov");
+  REQUIRE(scene.camera.has_lens());
+  REQUIRE(scene.effects.motion_blur);
+  CHECK(scene.camera_at_time(0.0f).location == scene.camera.location);  // the camera at clock 0
+  CHECK(scene.camera_at_time(1.0f).location.x == Approx(scene.camera.location.x + 1.0f));
+  for (int chapter = 1; chapter <= 13; ++chapter) {
+    INFO("chapter " << chapter);
+    std::vector<std::string> left_out;
+    const CameraRays rays =
+        camera_rays(scene, kW, kH, CameraEffects::of_chapter(chapter), &left_out);
+    Sampler sampler(SamplerKind::Random, 1, 3);
+    sampler.start_pixel_sample(5, 7, 0);
+    const Vec2 film(10.25f, 30.5f);
+    const Ray ray = rays.ray(film, sampler);
+    CHECK(sampler.dimensions_used(SampleUse::Lens) == (chapter >= 5 ? 1 : 0));
+    CHECK(sampler.dimensions_used(SampleUse::Time) == (chapter >= 6 ? 1 : 0));
+    CHECK(left_out.size() == size_t(chapter < 5) + size_t(chapter < 6));
+    if (chapter < 5) {
+      CHECK(left_out[0].find("aperture") != std::string::npos);
+      const Ray pinhole = camera_ray(scene.camera, kW, kH, film);
+      CHECK((ray.origin == pinhole.origin && ray.dir == pinhole.dir && ray.time == 0.0f));
+    }
+    if (chapter < 6) CHECK(left_out.back().find("shutter time 0") != std::string::npos);
+  }
 }
