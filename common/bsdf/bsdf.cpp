@@ -80,39 +80,41 @@ inline Bsdf::LobePmf Bsdf::lobe_pmf(const Local& l) const {
   return p;
 }
 
-inline Rgb Bsdf::eval_local(const Vec3& wo, const Vec3& wi) const {
+// f of the non-delta lobes and, into *pdf, their mixture pdf under `pmf` (an empty pmf: f alone).
+// The Phong lobe's cos^n, its one transcendental factor, is computed once for both.
+inline Rgb Bsdf::eval_local(const Vec3& wo, const Vec3& wi, const LobePmf& pmf, float* pdf) const {
+  *pdf = 0.0f;
   if (!(wo.z > 0) || !(wi.z > 0)) return Rgb(0.0f);
   Rgb f = m_.albedo * kInvPi;
-  if (m_.phong_ks > 0) f += Rgb(m_.phong_ks * phong_f(wo, wi, m_.phong_n));
+  *pdf = pmf[kDiffuse] * pdf_sa_cosine_hemisphere(wi.z);
+  if (m_.phong_ks > 0) {
+    const float cos_n = phong_cos_n(wo, wi, m_.phong_n);
+    f += Rgb(m_.phong_ks * phong_f_from_cos_n(cos_n, m_.phong_n));
+    if (pmf[kPhong] > 0) *pdf += pmf[kPhong] * phong_pdf_sa_from_cos_n(cos_n, m_.phong_n);
+  }
   return f;
-}
-
-inline float Bsdf::pdf_local(const Vec3& wo, const Vec3& wi, const LobePmf& pmf) const {
-  if (!(wo.z > 0) || !(wi.z > 0)) return 0.0f;
-  float pdf = pmf[kDiffuse] * pdf_sa_cosine_hemisphere(wi.z);
-  if (pmf[kPhong] > 0) pdf += pmf[kPhong] * phong_pdf_sa(wo, wi, m_.phong_n);
-  return pdf;
 }
 
 Rgb Bsdf::eval(const Vec3& wo, const Vec3& wi) const {
   const Local l = to_local(wo);
   if (!has_non_delta_ || l.side * glm::dot(wi, ng_) <= 0) return Rgb(0.0f);
-  return eval_local(l.wo, local_dir(wi, l.side));
+  float pdf;
+  return eval_local(l.wo, local_dir(wi, l.side), LobePmf{}, &pdf);
 }
 
 float Bsdf::pdf_sa(const Vec3& wo, const Vec3& wi) const {
   const Local l = to_local(wo);
   if (!has_non_delta_ || l.side * glm::dot(wi, ng_) <= 0) return 0.0f;
-  return pdf_local(l.wo, local_dir(wi, l.side), lobe_pmf(l));
+  float pdf;
+  eval_local(l.wo, local_dir(wi, l.side), lobe_pmf(l), &pdf);
+  return pdf;
 }
 
 Rgb Bsdf::eval(const Vec3& wo, const Vec3& wi, float* pdf_sa) const {
   const Local l = to_local(wo);
   *pdf_sa = 0.0f;
   if (!has_non_delta_ || l.side * glm::dot(wi, ng_) <= 0) return Rgb(0.0f);
-  const Vec3 wi_local = local_dir(wi, l.side);
-  *pdf_sa = pdf_local(l.wo, wi_local, lobe_pmf(l));
-  return eval_local(l.wo, wi_local);
+  return eval_local(l.wo, local_dir(wi, l.side), lobe_pmf(l), pdf_sa);
 }
 
 bool Bsdf::sample(const Vec3& wo, Vec2 u, float u_lobe, Transport mode, BsdfSample* s) const {
@@ -154,9 +156,9 @@ bool Bsdf::sample(const Vec3& wo, Vec2 u, float u_lobe, Transport mode, BsdfSamp
   if (l.side * glm::dot(s->wi, ng_) <= 0) return false;  // would leak through the surface
   if (!s->delta && non_delta_lobes_ > 1) {
     // The mixture of the non-delta lobes (one-sample balance heuristic over lobes).
-    s->pdf_sa = pdf_local(l.wo, wi, pmf);
+    const Rgb f = eval_local(l.wo, wi, pmf, &s->pdf_sa);
     if (!(s->pdf_sa > 0)) return false;
-    s->weight = eval_local(l.wo, wi) * (wi.z / s->pdf_sa);
+    s->weight = f * (wi.z / s->pdf_sa);
   }
   return true;
 }

@@ -107,8 +107,7 @@ class Bsdf {
   float glass_eta(float side) const { return side > 0 ? m_.ior : 1.0f / m_.ior; }
   float mirror_scale(float cos_o) const;
   LobePmf lobe_pmf(const Local& l) const;
-  Rgb eval_local(const Vec3& wo, const Vec3& wi) const;
-  float pdf_local(const Vec3& wo, const Vec3& wi, const LobePmf& pmf) const;
+  Rgb eval_local(const Vec3& wo, const Vec3& wi, const LobePmf& pmf, float* pdf) const;
   bool sample_glass(const Local& l, float u, float p_lobe, Transport mode, BsdfSample* s) const;
 
   Material m_;

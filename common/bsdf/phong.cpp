@@ -13,16 +13,19 @@ float phong_one_minus_cos(const Vec3& wo, const Vec3& wi) {
   return 0.5f * glm::dot(d, d);
 }
 
-float phong_f(const Vec3& wo, const Vec3& wi, float n) {
+float phong_cos_n(const Vec3& wo, const Vec3& wi, float n) {
   if (wi.z <= 0) return 0.0f;
   const float t = phong_one_minus_cos(wo, wi);
   if (t >= 1) return 0.0f;
-  return (n + 2) * kInv2Pi * std::exp(n * std::log1p(-t));
+  return std::exp(n * std::log1p(-t));
+}
+
+float phong_f(const Vec3& wo, const Vec3& wi, float n) {
+  return phong_f_from_cos_n(phong_cos_n(wo, wi, n), n);
 }
 
 float phong_pdf_sa(const Vec3& wo, const Vec3& wi, float n) {
-  if (wi.z <= 0) return 0.0f;
-  return pdf_sa_phong_lobe_from_one_minus_cos(phong_one_minus_cos(wo, wi), n);
+  return phong_pdf_sa_from_cos_n(phong_cos_n(wo, wi, n), n);
 }
 
 bool sample_phong(const Vec3& wo, float n, Vec2 u, PhongSample* s) {

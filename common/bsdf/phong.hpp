@@ -17,6 +17,12 @@ namespace ris {
 
 // 1 - cos(alpha) between wi and the mirror direction of wo.
 float phong_one_minus_cos(const Vec3& wo, const Vec3& wi);
+// cos^n(alpha) for wi.z > 0 and cos(alpha) > 0, else 0: the one transcendental factor that f and
+// the pdf share (a vertex that needs both, as next-event estimation and the lobe mixture do,
+// computes it once; the values are the same bits as phong_f's and phong_pdf_sa's).
+float phong_cos_n(const Vec3& wo, const Vec3& wi, float n);
+inline float phong_f_from_cos_n(float cos_n, float n) { return (n + 2) * kInv2Pi * cos_n; }
+inline float phong_pdf_sa_from_cos_n(float cos_n, float n) { return (n + 1) * kInv2Pi * cos_n; }
 // f / Ks: (n + 2)/(2 pi) cos^n(alpha) for wi.z > 0 and cos(alpha) > 0, else 0.
 float phong_f(const Vec3& wo, const Vec3& wi, float n);
 // The pdf per steradian of sample_phong: (n + 1)/(2 pi) cos^n(alpha) for wi.z > 0, else 0.
