@@ -25,8 +25,10 @@ if(RIS_WERROR)
   add_compile_options(-Werror)
 endif()
 if(CMAKE_BUILD_TYPE STREQUAL "Release")
-  # -O2 keeps IEEE semantics (no -ffast-math: the stability suite depends on them).
-  add_compile_options(-O2)
+  # -O3, not -O2: at -O2 GCC leaves small helpers of every path vertex (Triangle::normal,
+  # Bsdf::lobe_pmf) as calls. Both keep IEEE semantics (no -ffast-math: the stability suite
+  # depends on them), so the images are the same bytes.
+  add_compile_options(-O3)
 endif()
 if(NOT RIS_SIMD)
   add_compile_definitions(RIS_NO_SIMD=1)
