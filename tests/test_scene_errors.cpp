@@ -36,7 +36,12 @@ TEST_CASE("every number must be finite", "[unit]") {
 TEST_CASE("unknown keywords and unsupported constructs are named", "[unit]") {
   check_error("foo { }", "undeclared identifier 'foo'", 1, 1);
   check_error("\n  difference { box { 0, 1 } mesh { triangle { 0, x, y } } }", "has no inside", 2, 29);
-  check_error("torus { 1, 0.2 }", "torus", 1, 1);
+  check_error("quartic { <1, 0, 0> }", "quartic", 1, 1);
+  check_error("torus { 1, 0 }", "minor radius must be positive", 1, 12);
+  check_error("torus { -1, 0.5 }", "major radius must not be negative", 1, 9);
+  check_error("torus { 1, 0.2 pigment { rgb 1 } finish { emission 1 } }", "emitting torus", 1, 1);
+  check_error("superellipsoid { <0, 1> }", "exponents <e, n> must lie in", 1, 18);
+  check_error("intersection { box { 0, 1 } superellipsoid { <1, 1> } }", "has no inside", 1, 29);
   check_error("cylinder { 0, 0, 1 }", "the same point", 1, 1);
   check_error("cylinder { 0, y, 0 }", "radius must be positive", 1, 18);
   check_error("cone { 0, 0, y, 0 }", "positive radius at one end", 1, 1);
@@ -142,7 +147,7 @@ TEST_CASE("only transforms sphere placement and the camera may use clock", "[uni
   check_error("sphere { 0, 1 scale <1, 0, 1> }", "scale by 0", 1, 15);
   check_error("sphere { 0, -1 }", "radius must be a positive", 1, 1);
   check_error("camera { location 0 look_at 0 }", "look_at is the camera location", 1, 21);
-  check_error("camera { location <0, 5, 0> look_at 0 }", "parallel to sky", 1, 29);
+  check_error("camera { location <0, 5, 0> right 0 look_at 0 }", "parallel to sky and right is a zero vector", 1, 37);
   check_error("#include \"ris.inc\"\nRectLight(0, x, 2*x, 1)", "parallel", 2, 1);
 }
 
