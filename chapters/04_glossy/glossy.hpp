@@ -47,6 +47,7 @@
 #include <string>
 
 #include "common/bsdf/bsdf.hpp"
+#include "common/bsdf/delta_step.hpp"
 #include "common/camera/camera_sample.hpp"
 #include "common/image/filter.hpp"
 #include "common/lights/surface_radiance.hpp"
@@ -127,12 +128,12 @@ Rgb bsdf_sampling_estimate(const SurfaceHit& hit, const Bsdf& bsdf, const Vec3& 
   // END EXERCISE
 }
 
-// The chapter's pixel sample: the camera ray (box filter; a lens sample only with an aperture, a
-// time sample and the camera at that time only when something moves), then emission +
+// The chapter's pixel sample: the camera ray (box filter; the pinhole at shutter time 0, depth of
+// field and motion blur being chapters 05 and 06: CameraEffects::of_chapter(4)), then emission +
 // BSDF-sampled reflection at every vertex of the delta chain.
 struct GlossyRadiance {
   const World& world;
-  CameraRays camera;  // a lens point and a shutter time where the scene calls for them
+  CameraRays camera;  // a pinhole at time 0: camera_rays(scene, w, h, CameraEffects::of_chapter(4))
   BsdfSampling strategy = BsdfSampling::Lobe;
   int bsdf_samples = 1;
 
@@ -164,14 +165,10 @@ struct GlossyRadiance {
              bsdf_sampling_estimate(hit, reflect, wo, strategy, bsdf_samples, ctx,
                                     [&](const Ray& r) { return emission_seen(r, ctx); });
       if (!m.is_specular()) break;
-      const Bsdf delta(delta_lobes(m), hit.ns, hit.hit.ng);
-      BsdfSample s;
-      const Vec2 u = ctx.sampler.get_2d(SampleUse::Bsdf);
-      const float u_lobe = ctx.sampler.get_1d(SampleUse::Bsdf);
-      if (!delta.sample(wo, u, u_lobe, Transport::Radiance, &s)) break;
-      throughput *= s.weight;
+      Rgb weight;
+      if (!sample_delta_step(hit, wo, ctx.sampler, &weight, &ray)) break;
+      throughput *= weight;
       if (max_component(throughput) <= 0.0f) break;
-      ray = spawn_ray(hit.hit, s.wi);
     }
     return L;
   }
@@ -208,14 +205,11 @@ struct BranchingRadiance {
     if (smooth.has_non_delta())
       L += bsdf_sampling_estimate(hit, smooth, wo, strategy, branch, ctx,
                                   [&](const Ray& r) { return radiance(r, depth + 1, ctx); });
-    if (m.is_specular()) {
-      const Bsdf delta(delta_lobes(m), hit.ns, hit.hit.ng);
-      BsdfSample s;
-      const Vec2 u = ctx.sampler.get_2d(SampleUse::Bsdf);
-      const float u_lobe = ctx.sampler.get_1d(SampleUse::Bsdf);
-      if (delta.sample(wo, u, u_lobe, Transport::Radiance, &s) && max_component(s.weight) > 0.0f)
-        L += s.weight * radiance(spawn_ray(hit.hit, s.wi), depth + 1, ctx);
-    }
+    Rgb weight;
+    Ray next;
+    if (m.is_specular() && sample_delta_step(hit, wo, ctx.sampler, &weight, &next) &&
+        max_component(weight) > 0.0f)
+      L += weight * radiance(next, depth + 1, ctx);
     return L;
   }
 };
