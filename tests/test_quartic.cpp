@@ -127,3 +127,14 @@ TEST_CASE("POV-Ray's torus as a quartic agrees with the torus primitive", "[unit
     CHECK(q.inside(p) == t.inside(p));
   }
 }
+
+TEST_CASE("a quadric's ten coefficients multiply POV-Ray's terms", "[unit]") {
+  // A x^2 + B y^2 + C z^2 + D xy + E xz + F yz + G x + H y + I z + J at (x, y, z) = (2, 3, 5), with
+  // coefficients that are distinct powers of 10: each product lands in its own decade.
+  const Quartic q = quartic(quadric_coefficients(DVec3(1.0, 10.0, 100.0), DVec3(1e3, 1e4, 1e5),
+                                                 DVec3(1e6, 1e7, 1e8), 1e9));
+  const double x = 2.0, y = 3.0, z = 5.0;
+  const double want = 1.0 * x * x + 10.0 * y * y + 100.0 * z * z + 1e3 * x * y + 1e4 * x * z +
+                      1e5 * y * z + 1e6 * x + 1e7 * y + 1e8 * z + 1e9;
+  CHECK(q.value(DVec3(x, y, z)) == want);
+}
