@@ -1,4 +1,4 @@
-// Pigment patterns (checker, hexagon, brick, gradient) as albedo textures: each through the albedo a
+// Pigment patterns (checker, hexagon, brick, gradient; the others in test_patterns.cpp) as albedo textures: each through the albedo a
 // World hit carries (what every chapter shades with), at points whose entry is known, and as the
 // mean over random points against the pattern's closed-form mean (a z-test on the estimator's own
 // standard error). Patterns ris does not evaluate may be declared and are an error where used.
@@ -151,19 +151,17 @@ TEST_CASE("hexagon tiles x-z with three colours no two neighbours share", "[unit
 }
 
 TEST_CASE("patterns ris does not evaluate may be declared and are an error where used", "[unit]") {
-  CHECK_NOTHROW(load_scene_from_string("#declare P = pigment { marble turbulence 1 color_map { [0 rgb 1] [1 rgb 0] } }\n"
+  CHECK_NOTHROW(load_scene_from_string("#declare P = pigment { crackle turbulence 1 color_map { [0 rgb 1] [1 rgb 0] } }\n"
                                        "sphere { 0, 1 }",
                                        "p.pov"));
-  test::check_scene_error("#declare P = pigment { marble color_map { [0 rgb 1] [1 rgb 0] } }\n"
+  test::check_scene_error("#declare P = pigment { crackle color_map { [0 rgb 1] [1 rgb 0] } }\n"
                           "sphere { 0, 1 pigment { P } }",
-                          "pigment pattern 'marble' is outside the ris subset", 1, 24);
-  test::check_scene_error("plane { y, 0 pigment { checker pigment { bozo }, rgb 1 } }", "'bozo'", 1, 42);
+                          "pigment pattern 'crackle' is outside the ris subset", 1, 24);
+  test::check_scene_error("plane { y, 0 pigment { checker pigment { crackle }, rgb 1 } }", "'crackle'", 1, 42);
   test::check_scene_error("plane { y, 0 pigment { checker rgb 1 rgbt <1, 1, 1, 0.5> } }", "filter or transmit", 1, 1);
   test::check_scene_error("plane { y, 0 pigment { checker rgb 1 rgb 0 } finish { emission 1 } }", "emitting finish", 1, 1);
   test::check_scene_error("plane { y, 0 pigment { hexagon rgb 1, rgb 0 } }", "hexagon takes 3 colours", 1, 24);
   test::check_scene_error("plane { y, 0 pigment { gradient 0 color_map { [0 rgb 1] } } }", "must not be zero", 1, 33);
-  test::check_scene_error("plane { y, 0 pigment { gradient x color_map { [0.5 rgb 1] [0.2 rgb 0] } } }",
-                          "keys must not decrease", 1, 45);
   test::check_scene_error("plane { y, 0 pigment { checker rgb 1 rgb 0 } translate x * clock }", "moving object", 1, 1);
 }
 

@@ -27,7 +27,7 @@ int hexagon(const Vec3& p) {
   return static_cast<int>(k < 0 ? k + 3 : k);
 }
 
-double frac(double v) { return v - std::floor(v); }
+double frac(double v) { return v - std::floor(v); }  // brick's position within its cell
 
 // 0: mortar, 1: brick.
 int brick(const Vec3& p, const Vec3& size, float mortar) {
@@ -47,26 +47,33 @@ Rgb albedo_at(const std::vector<AlbedoTexture>& textures, int index, const Vec3&
   for (;;) {
     if (t->kind == AlbedoTexture::Kind::Solid) return t->albedo;
     p = Vec3(t->to_pattern * Vec4(p, 1.0f));
+    // Continuous patterns are evaluated in double (POV-Ray's noise lattice needs it); the
+    // turbulence warp of a cell pattern moves the point before the cells are found.
+    const DVec3 pd(p);
+    if (t->kind == AlbedoTexture::Kind::Mapped) {
+      const patterns::MapLookup m = patterns::search_map(t->keys, patterns::pattern_value(t->scalar, pd));
+      if (m.prev == m.cur) {
+        t = &textures[static_cast<size_t>(t->children[m.cur])];
+        continue;
+      }
+      // Linear between two entries: each may be a pattern itself, evaluated at p.
+      const Rgb a = albedo_at(textures, t->children[m.prev], p);
+      const Rgb b = albedo_at(textures, t->children[m.cur], p);
+      return a + (b - a) * static_cast<float>(m.w);
+    }
+    if (t->kind == AlbedoTexture::Kind::Average) {
+      Rgb sum(0.0f);
+      for (size_t i = 0; i < t->children.size(); ++i) sum += t->keys[i] * albedo_at(textures, t->children[i], p);
+      return sum;
+    }
+    if (t->scalar.turbulence != DVec3(0.0)) p = Vec3(patterns::turbulence_warp(t->scalar, pd));
     int child = 0;
     switch (t->kind) {
       case AlbedoTexture::Kind::Checker: child = checker(p); break;
       case AlbedoTexture::Kind::Hexagon: child = hexagon(p); break;
       case AlbedoTexture::Kind::Brick: child = brick(p, t->brick_size, t->mortar); break;
-      case AlbedoTexture::Kind::Gradient: {
-        const float v = static_cast<float>(frac(double(glm::dot(p, t->axis))));
-        const std::vector<float>& k = t->keys;
-        size_t i = 0;
-        while (i < k.size() && k[i] <= v) ++i;
-        if (i == 0 || i == k.size()) {
-          child = i == 0 ? 0 : static_cast<int>(k.size()) - 1;
-          break;
-        }
-        // Linear between entries i - 1 and i: each may be a pattern itself, evaluated at p.
-        const float w = k[i] > k[i - 1] ? (v - k[i - 1]) / (k[i] - k[i - 1]) : 1.0f;
-        const Rgb a = albedo_at(textures, t->children[i - 1], p);
-        const Rgb b = albedo_at(textures, t->children[i], p);
-        return a + (b - a) * w;
-      }
+      case AlbedoTexture::Kind::Mapped:
+      case AlbedoTexture::Kind::Average:
       case AlbedoTexture::Kind::Solid: break;
     }
     t = &textures[static_cast<size_t>(t->children[static_cast<size_t>(child)])];

@@ -1,23 +1,24 @@
-// albedo_texture: a Lambertian albedo that varies over a surface (POV-Ray's pigment patterns
-// checker, hexagon, brick and gradient), in the scene model: nodes of a tree in Scene::textures,
+// albedo_texture: a Lambertian albedo that varies over a surface (POV-Ray's pigment patterns:
+// checker, hexagon, brick, the continuous patterns of patterns/scalar_pattern.hpp, average), in the scene model: nodes of a tree in Scene::textures,
 // evaluated at a hit point by World::intersect so that every chapter shades with the same albedo.
 #pragma once
 
 #include <vector>
 
 #include "common/math.hpp"
+#include "common/scene/patterns/scalar_pattern.hpp"
 
 namespace ris {
 
 struct AlbedoTexture {
-  enum class Kind { Solid, Checker, Hexagon, Brick, Gradient };
+  enum class Kind { Solid, Checker, Hexagon, Brick, Mapped, Average };
   Kind kind = Kind::Solid;
   Rgb albedo{0.0f};           // Solid: the albedo (pigment x diffuse)
   Mat4 to_pattern{1.0f};      // the parent's space (the world for the root) to this pattern's space
   std::vector<int> children;  // Scene::textures indices: checker 2, hexagon 3, brick mortar then brick,
-                              // gradient one per map entry
-  std::vector<float> keys;    // Gradient: the map's keys, ascending
-  Vec3 axis{1.0f, 0.0f, 0.0f};          // Gradient: unit direction
+                              // mapped and average one per map entry
+  std::vector<float> keys;    // Mapped: the map's keys, ascending; Average: the weights, summing to 1
+  patterns::ScalarPattern scalar;       // Mapped: the pattern; every kind: the turbulence warp
   Vec3 brick_size{8.0f, 3.0f, 4.5f};    // Brick
   float mortar = 0.5f;
 };
@@ -29,7 +30,9 @@ struct AlbedoTexture {
 //             vertices on the x axis, coloured so that no two neighbours share an entry
 //   brick     rows of bricks brick_size apart with mortar of width `mortar` between them, every
 //             other row offset by half a brick (POV-Ray's brick pattern)
-//   gradient  v = frac(dot(p, axis)) looked up in the map: constant outside its keys, linear between
+//   mapped    v = patterns::pattern_value(scalar, p) looked up in the map: constant outside its keys,
+//             linear between
+//   average   the weighted sum of the entries' albedos at p
 Rgb albedo_at(const std::vector<AlbedoTexture>& textures, int index, const Vec3& p);
 
 }  // namespace ris

@@ -132,6 +132,7 @@ class Flattener {
   void ris_light(const sdl::Node& n, const Chain& chain);
 
   void warn(const sdl::Node& n, const std::string& m);
+  bool albedo_clamp_warned_ = false;  // a pattern's albedo above 1 was clamped (warned once)
 
   Scene& s_;
   const sdl::ParsedScene& p_;

@@ -42,23 +42,36 @@ int Flattener::compile_texture(const Pigment& pig, double diffuse, const DMat4& 
     if (pig.color[3] > 0.0 || pig.color[4] > 0.0)
       throw SceneError(at, "a pigment pattern with filter or transmit is outside the ris subset (a pattern is opaque)");
     node.albedo = f3(DVec3(pig.color[0], pig.color[1], pig.color[2]) * diffuse, "the albedo (pigment x diffuse)");
+    // An albedo above 1 reflects more than arrives: a map's colour x diffuse is clamped to [0, 1].
+    if (glm::any(glm::greaterThan(node.albedo, Rgb(1.0f)))) {
+      node.albedo = glm::min(node.albedo, Rgb(1.0f));
+      if (!albedo_clamp_warned_) {
+        albedo_clamp_warned_ = true;
+        const std::string where = at.file ? at.file->path : std::string("<scene>");
+        s_.warnings.push_back(where + ":" + std::to_string(at.line) + ":" + std::to_string(at.col) +
+                              ": warning: a pattern's colour x diffuse exceeds 1 (no physical albedo): clamped to 1");
+      }
+    }
   } else {
     const Pattern& p = *pig.pattern;
     if (uses_clock(p.transforms))
       throw SceneError(at, "a pigment transform through clock is outside the ris subset (the pattern would move)");
     node.to_pattern = f4x4(glm::inverse(compose(p.transforms, 0.0)) * to_pattern);
-    node.axis = f3(p.axis);
+    node.scalar = p.scalar;
     node.brick_size = f3(p.brick_size);
     node.mortar = narrow(p.mortar, "mortar");
     switch (p.kind) {
       case Pattern::Kind::Checker: node.kind = AlbedoTexture::Kind::Checker; break;
       case Pattern::Kind::Hexagon: node.kind = AlbedoTexture::Kind::Hexagon; break;
       case Pattern::Kind::Brick: node.kind = AlbedoTexture::Kind::Brick; break;
-      case Pattern::Kind::Gradient: node.kind = AlbedoTexture::Kind::Gradient; break;
+      case Pattern::Kind::Mapped: node.kind = AlbedoTexture::Kind::Mapped; break;
+      case Pattern::Kind::Average: node.kind = AlbedoTexture::Kind::Average; break;
     }
+    double total_weight = 0.0;
+    for (const auto& e : p.map) total_weight += e.first;
     for (const Pigment& e : p.entries) node.children.push_back(compile_texture(e, diffuse, DMat4(1.0), at));
     for (const auto& [key, e] : p.map) {
-      node.keys.push_back(narrow(key, "a map key"));
+      node.keys.push_back(narrow(p.kind == Pattern::Kind::Average ? key / total_weight : key, "a map key"));
       node.children.push_back(compile_texture(e, diffuse, DMat4(1.0), at));
     }
   }

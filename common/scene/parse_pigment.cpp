@@ -1,7 +1,8 @@
 // parse_pigment: pigment { } bodies (POV-Ray 3.4.6.1): a solid colour, a declared pigment, or one of
-// the patterns ris evaluates (checker, hexagon, brick, gradient with a colour or pigment map), with
-// their transforms. Another pattern (agate, marble, ...) is read past and remembered as unsupported:
-// a scene may declare it (textures.inc declares dozens), placing it on an object is the error.
+// the patterns ris evaluates (checker, hexagon, brick, average, and the continuous patterns of
+// parse_patterns.cpp with a colour or pigment map), with their transforms. Another pattern (crackle,
+// image_map, ...) is read past and remembered as unsupported: a scene may declare it (textures.inc
+// declares dozens), placing it on an object is the error.
 #include <algorithm>
 #include <cmath>
 #include <set>
@@ -13,11 +14,9 @@ namespace ris::sdl {
 namespace {
 const std::set<std::string>& unsupported_patterns() {
   static const std::set<std::string> k = {
-      "agate", "aoi", "average", "boxed", "bozo", "bumps", "cells", "crackle", "cubic", "cylindrical", "dents",
-      "density_file", "facets", "function", "granite", "image_map", "image_pattern", "julia", "leopard", "magnet",
-      "mandel", "marble", "object", "onion", "pavement", "pigment_pattern", "planar", "quilted", "radial",
-      "ripples", "slope", "spherical", "spiral1", "spiral2", "spotted", "square", "tiling", "triangular",
-      "waves", "wood", "wrinkles"};
+      "aoi", "boxed", "cells", "crackle", "cubic", "cylindrical", "density_file", "facets", "function",
+      "image_map", "image_pattern", "julia", "magnet", "mandel", "object", "pavement", "pigment_pattern",
+      "quilted", "slope", "spherical", "square", "tiling", "triangular"};
   return k;
 }
 
@@ -27,7 +26,7 @@ bool is_pattern_modifier(const std::string& w) {
       "translate", "rotate", "scale", "matrix", "transform", "color_map", "colour_map", "pigment_map",
       "turbulence", "octaves", "omega", "lambda", "frequency", "phase", "ramp_wave", "triangle_wave",
       "sine_wave", "scallop_wave", "cubic_wave", "poly_wave", "warp", "quick_color", "quick_colour",
-      "mortar", "brick_size", "noise_generator", "interpolate"};
+      "mortar", "brick_size", "noise_generator", "interpolate", "agate_turb"};
   return k.count(w) > 0;
 }
 
@@ -61,8 +60,22 @@ Color5 mean_color(const Pattern& p) {
       add(p.entries[1].color, brick);
       break;
     }
-    case Pattern::Kind::Gradient: {
-      // The map is constant below its first key and above its last, linear between keys.
+    case Pattern::Kind::Average: {
+      double total = 0.0;
+      for (const auto& e : p.map) total += e.first;
+      for (const auto& e : p.map) add(e.second.color, e.first / total);
+      break;
+    }
+    case Pattern::Kind::Mapped: {
+      const patterns::ScalarPattern plain_gradient;
+      const patterns::ScalarPattern& s = p.scalar;
+      bool ascending = true;
+      for (size_t i = 1; i < p.map.size(); ++i) ascending = ascending && p.map[i].first >= p.map[i - 1].first;
+      if (s.function != patterns::Function::Gradient || s.turbulence != plain_gradient.turbulence ||
+          s.frequency != 1.0 || s.phase != 0.0 || s.wave != patterns::Wave::Ramp || !ascending)
+        return sampled_map_mean(p);
+      // A plain gradient takes every value of [0, 1) equally often: the mean is the map's integral,
+      // constant below its first key and above its last, linear between keys.
       const auto& e = p.map;
       add(e.front().second.color, std::clamp(e.front().first, 0.0, 1.0));
       for (size_t i = 0; i + 1 < e.size(); ++i) {
@@ -84,7 +97,7 @@ void inherit_unsupported(Pigment& into, const Pigment& from) {
 }
 }  // namespace
 
-std::vector<std::pair<double, Pigment>> Parser::parse_color_map_body(bool pigments) {
+std::vector<std::pair<double, Pigment>> Parser::parse_color_map_body(bool pigments, bool ordered) {
   Depth guard(*this, peek().pos);
   const SourcePos pos = peek().pos;
   expect_punct("{", pigments ? "after pigment_map" : "after color_map");
@@ -126,8 +139,14 @@ std::vector<std::pair<double, Pigment>> Parser::parse_color_map_body(bool pigmen
   }
   expect_punct("}", pigments ? "to close pigment_map" : "to close color_map");
   if (map.empty()) fail(pos, "the map has no entries");
-  for (size_t i = 1; i < map.size(); ++i)
-    if (map[i].first < map[i - 1].first) fail(pos, "the map's keys must not decrease");
+  if (!ordered) {  // average's weights: non-negative, not all zero (a map's keys may decrease, as in POV-Ray)
+    double total = 0.0;
+    for (const auto& e : map) {
+      if (!(e.first >= 0.0)) fail(pos, "an average's weights must not be negative");
+      total += e.first;
+    }
+    if (!(total > 0.0)) fail(pos, "an average's weights must not all be zero");
+  }
   return map;
 }
 
@@ -138,15 +157,9 @@ bool Parser::parse_pattern(Pigment& p, const Token& kw) {
   if (w == "checker") pat->kind = Pattern::Kind::Checker, entries = 2;
   else if (w == "hexagon") pat->kind = Pattern::Kind::Hexagon, entries = 3;
   else if (w == "brick") pat->kind = Pattern::Kind::Brick, entries = 2;
-  else if (w == "gradient") pat->kind = Pattern::Kind::Gradient;
+  else if (w == "average") pat->kind = Pattern::Kind::Average;
+  else if (is_continuous_pattern(w)) parse_continuous_pattern(*pat, kw);
   else return false;
-  if (pat->kind == Pattern::Kind::Gradient) {
-    const SourcePos at = peek().pos;
-    pat->axis = parse_vec3("the gradient direction");
-    const double len = glm::length(pat->axis);
-    if (!(len > 0.0)) fail(at, "the gradient direction must not be zero");
-    pat->axis /= len;
-  }
   for (int i = 0; i < entries; ++i) {
     if (i > 0) accept_punct(",");
     const Token& t = peek();
@@ -180,7 +193,7 @@ Pigment Parser::parse_pigment_body() {
       unsupported_patterns().count(peek().text)) {
     const Token kw = take();
     if (p.unsupported.empty()) {
-      p.unsupported = "pigment pattern '" + kw.text + "' is outside the ris subset (checker, hexagon, brick, gradient)";
+      p.unsupported = "pigment pattern '" + kw.text + "' is outside the ris subset";
       p.unsupported_pos = kw.pos;
     }
     for (int level = 1; level > 0;) {  // the rest of the body, read past
@@ -193,7 +206,8 @@ Pigment Parser::parse_pigment_body() {
   }
   if (peek().kind == Token::Kind::Ident) {
     const Token& t = peek();
-    if (t.text == "checker" || t.text == "hexagon" || t.text == "brick" || t.text == "gradient") {
+    if (t.text == "checker" || t.text == "hexagon" || t.text == "brick" || t.text == "average" ||
+        is_continuous_pattern(t.text)) {
       const Token kw = take();
       parse_pattern(p, kw);
     }
@@ -210,10 +224,11 @@ Pigment Parser::parse_pigment_body() {
     const Token k = expect_ident("a pigment item or '}'");
     const std::string& w = k.text;
     if (w == "color_map" || w == "colour_map" || w == "pigment_map") {
-      auto map = parse_color_map_body(w == "pigment_map");
-      if (!pat || pat->kind != Pattern::Kind::Gradient) {
+      const bool average = pat && pat->kind == Pattern::Kind::Average;
+      auto map = parse_color_map_body(w == "pigment_map", !average);
+      if (!pat || (pat->kind != Pattern::Kind::Mapped && !(average && w == "pigment_map"))) {
         if (p.unsupported.empty()) {
-          p.unsupported = "a " + w + " needs the gradient pattern in ris";
+          p.unsupported = "a " + w + " needs a continuous pattern (gradient, wood, bozo, ...) in ris";
           p.unsupported_pos = k.pos;
         }
         continue;
@@ -227,14 +242,16 @@ Pigment Parser::parse_pigment_body() {
         fail(at, "brick_size must be positive");
     } else if (w == "mortar" && pat && pat->kind == Pattern::Kind::Brick) {
       pat->mortar = parse_non_negative("mortar");
+    } else if (pat && parse_pattern_modifier(*pat, k)) {
     } else if (w == "turbulence" || w == "octaves" || w == "omega" || w == "lambda" || w == "frequency" ||
                w == "phase" || w == "noise_generator" || w == "poly_wave" || w == "interpolate") {
       if (w == "turbulence") parse_vec3(w.c_str());
       else if (w != "poly_wave" || at_float_start()) parse_float(w.c_str());
-      warn_once(w, k.pos, w + " in a pigment ignored: ris evaluates the pattern unperturbed, as a ramp");
-    } else if (w == "ramp_wave") {
-    } else if (w == "triangle_wave" || w == "sine_wave" || w == "scallop_wave" || w == "cubic_wave") {
-      warn_once(w, k.pos, w + " in a pigment ignored: ris evaluates the pattern as a ramp");
+      warn_once(w, k.pos, w + " in a solid pigment ignored: a solid colour has no pattern to change");
+    } else if (w == "ramp_wave" || w == "triangle_wave" || w == "sine_wave" || w == "scallop_wave" ||
+               w == "cubic_wave" || w == "agate_turb") {
+      if (w == "agate_turb") parse_float(w.c_str());
+      warn_once(w, k.pos, w + " ignored: it shapes the value of a continuous pattern only");
     } else if (w == "warp") {
       skip_block(k.pos);
       warn_once("warp", k.pos, "warp { } in a pigment ignored: ris evaluates the pattern unwarped");
@@ -245,14 +262,8 @@ Pigment Parser::parse_pigment_body() {
     }
   }
   if (pat) {
-    if (pat->kind == Pattern::Kind::Gradient && pat->map.empty()) {
-      if (p.unsupported.empty()) {
-        p.unsupported = "gradient without a color_map (POV-Ray's default map) is outside the ris subset";
-        p.unsupported_pos = peek().pos;
-      }
-    } else {
-      p.color = mean_color(*pat);
-    }
+    if (pat->kind == Pattern::Kind::Average && pat->map.empty()) fail(peek().pos, "average needs a pigment_map");
+    p.color = mean_color(*pat);
     p.pattern = pat;
   }
   return p;

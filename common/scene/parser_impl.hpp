@@ -171,6 +171,9 @@ inline constexpr int kMaxFrames = 512;  // files, macro calls and function calls
 inline constexpr long kMaxArrayItems = 1L << 24;
 inline constexpr size_t kMaxStringValue = 1u << 20;  // a string built by concat, substr ...
 
+bool is_continuous_pattern(const std::string& w);  // parse_patterns.cpp: gradient, wood, bozo, ...
+Color5 sampled_map_mean(const Pattern& p);         // a mapped pattern's mean colour over its values
+
 class Parser {
  public:
   explicit Parser(const ParseOptions& options) : options_(options) {}
@@ -290,7 +293,12 @@ class Parser {
   Texture parse_texture_body();  // parse_texture.cpp, with the three below
   Pigment parse_pigment_body();  // parse_pigment.cpp, with the two below
   bool parse_pattern(Pigment& p, const Token& kw);  // the pattern named by kw (taken): false if none
-  std::vector<std::pair<double, Pigment>> parse_color_map_body(bool pigments);
+  // ordered: a map (keys in any order, searched as POV-Ray does); else average's weights: >= 0, not all 0
+  std::vector<std::pair<double, Pigment>> parse_color_map_body(bool pigments, bool ordered = true);
+  // parse_patterns.cpp: a continuous pattern's parameters after its keyword (and POV-Ray's default
+  // map, which a colour_map replaces), and the modifiers of a pattern's value (false: none of them).
+  void parse_continuous_pattern(Pattern& pat, const Token& kw);
+  bool parse_pattern_modifier(Pattern& pat, const Token& k);
   Finish parse_finish_body();
   Interior parse_interior_body();
   NodePtr parse_light_source(const Token& kw);

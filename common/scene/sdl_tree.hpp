@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "common/scene/expr.hpp"
+#include "common/scene/patterns/scalar_pattern.hpp"
 
 namespace ris::sdl {
 
@@ -71,13 +72,16 @@ struct Pigment {
 //   checker   unit cubes alternating entries[0] and entries[1] (floor(x) + floor(y) + floor(z) odd)
 //   hexagon   hexagonal columns along y, three entries (POV-Ray's tiling, side 1/sqrt 3 ... 3.4.9)
 //   brick     bricks of brick_size with mortar between: entries[0] mortar, entries[1] brick
-//   gradient  the fractional part of dot(p, axis) looked up in the colour map (`map`)
+//   mapped    a continuous pattern's value (gradient, wood, bozo, ...: `scalar`) looked up in the
+//             colour or pigment map (`map`)
+//   average   the weighted mean of the pigment map's entries (keys are the weights)
+// `scalar` also holds the turbulence every kind is warped by.
 struct Pattern {
-  enum class Kind { Checker, Hexagon, Brick, Gradient };
+  enum class Kind { Checker, Hexagon, Brick, Mapped, Average };
   Kind kind = Kind::Checker;
   std::vector<Pigment> entries;                  // checker, hexagon, brick
-  std::vector<std::pair<double, Pigment>> map;   // gradient: colour_map / pigment_map, keys ascending
-  DVec3 axis{1.0, 0.0, 0.0};
+  std::vector<std::pair<double, Pigment>> map;   // mapped, average: colour_map / pigment_map, keys ascending
+  patterns::ScalarPattern scalar;
   DVec3 brick_size{8.0, 3.0, 4.5};
   double mortar = 0.5;
   Transforms transforms;
