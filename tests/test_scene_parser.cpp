@@ -500,19 +500,32 @@ TEST_CASE("materials map POV-Ray finishes to the physical model", "[unit]") {
   CHECK(s.materials[s.spheres[0].material].albedo == Rgb(0.5f));
 }
 
-TEST_CASE("layered textures warn and keep the last texture", "[unit]") {
-  // POV-Ray layers a second texture statement over the first; the subset keeps the last and says so
-  // (once per extra layer, at its position), while texture, pigment and finish of one layer don't.
+TEST_CASE("layered textures show the layers under a filtering or transmitting top", "[unit]") {
+  // POV-Ray layers a second texture statement over the first: a layer of colour c, filter f and
+  // transmit t shows c d (1 - f - t) plus (f c + t) x the albedo under it.
   Scene s = load("camera { location -5*z look_at 0 }\n"
-                 "sphere { 0, 1 texture { pigment { rgb 0.2 } }\n  texture { pigment { rgb 0.7 } } }\n"
-                 "sphere { 3*x, 1 texture { pigment { rgb 0.3 } } finish { diffuse 0.5 } }");
-  std::vector<std::string> layered;
-  for (const std::string& w : s.warnings)
-    if (w.find("layered textures") != std::string::npos) layered.push_back(w);
-  REQUIRE(layered.size() == 1);
-  CHECK(layered[0].find("t.pov:3:3:") != std::string::npos);
-  CHECK(s.materials[s.spheres[0].material].albedo.g == Approx(0.7 * 0.6));  // POV-Ray's default diffuse 0.6
-  CHECK(s.materials[s.spheres[1].material].albedo == Rgb(0.3f * 0.5f));
+                 "sphere { 0, 1 texture { pigment { rgb 0.2 } }\n  texture { pigment { rgbt <0.7, 0.7, 0.7, 0.5> } } }\n"
+                 "#declare L = texture { pigment { rgb 1 } finish { diffuse 1 } }\n"
+                 "  texture { pigment { checker rgbf <1, 0.5, 0, 1>, rgb 0.25 } finish { diffuse 1 } }\n"
+                 "sphere { 3*x, 1 texture { L } }\n"
+                 "sphere { 6*x, 1 texture { pigment { rgb 0.3 } } finish { diffuse 0.5 } }");
+  const Material& a = s.materials[s.spheres[0].material];
+  CHECK(a.albedo.g == Approx(0.7 * 0.6 * 0.5 + 0.5 * 0.2 * 0.6));  // POV-Ray's default diffuse 0.6
+  CHECK_FALSE(a.dielectric);  // the layers are an opaque surface
+  const Material& b = s.materials[s.spheres[1].material];
+  REQUIRE(b.texture >= 0);
+  // A sphere's centre does not move its texture: at x = 4.3 the checker's cell is even and filters
+  // white through <1, 0.5, 0>; at x = 3.3 it is odd and opaque.
+  const Rgb even = albedo_at(s.textures, b.texture, Vec3(4.3f, 0.3f, 0.3f));
+  const Rgb odd = albedo_at(s.textures, b.texture, Vec3(3.3f, 0.3f, 0.3f));
+  INFO("even " << even.r << " " << even.g << " " << even.b << ", odd " << odd.r << " " << odd.g << " " << odd.b);
+  CHECK(even == Rgb(1.0f, 0.5f, 0.0f));
+  CHECK(odd == Rgb(0.25f));
+  CHECK(s.materials[s.spheres[2].material].albedo == Rgb(0.3f * 0.5f));
+  for (const std::string& w : s.warnings) CHECK(w.find("layered") == std::string::npos);
+  // The bottom layer has nothing under it to show: its transmit stays an error.
+  CHECK_THROWS_WITH(load("sphere { 0, 1 texture { pigment { checker rgbt 1, rgb 0 } } texture { pigment { rgb 1 } } }"),
+                    Catch::Contains("filter or transmit"));
 }
 
 TEST_CASE("global_settings are read or reported as ignored", "[unit]") {

@@ -39,13 +39,17 @@ int brick(const Vec3& p, const Vec3& size, float mortar) {
   if (frac(z / size.z + shift) <= m / size.z) return 0;         // and along z
   return 1;
 }
-}  // namespace
 
-Rgb albedo_at(const std::vector<AlbedoTexture>& textures, int index, const Vec3& world_p) {
+// What a layer shows at p: its own (opaque) albedo, and what it lets through of the layers under it.
+struct Shown {
+  Rgb albedo, through;
+};
+
+Shown shown_at(const std::vector<AlbedoTexture>& textures, int index, const Vec3& world_p) {
   const AlbedoTexture* t = &textures[static_cast<size_t>(index)];
   Vec3 p = world_p;
   for (;;) {
-    if (t->kind == AlbedoTexture::Kind::Solid) return t->albedo;
+    if (t->kind == AlbedoTexture::Kind::Solid) return {t->albedo, t->through};
     p = Vec3(t->to_pattern * Vec4(p, 1.0f));
     // Continuous patterns are evaluated in double (POV-Ray's noise lattice needs it); the
     // turbulence warp of a cell pattern moves the point before the cells are found.
@@ -57,14 +61,27 @@ Rgb albedo_at(const std::vector<AlbedoTexture>& textures, int index, const Vec3&
         continue;
       }
       // Linear between two entries: each may be a pattern itself, evaluated at p.
-      const Rgb a = albedo_at(textures, t->children[m.prev], p);
-      const Rgb b = albedo_at(textures, t->children[m.cur], p);
-      return a + (b - a) * static_cast<float>(m.w);
+      const Shown a = shown_at(textures, t->children[m.prev], p);
+      const Shown b = shown_at(textures, t->children[m.cur], p);
+      const float w = static_cast<float>(m.w);
+      return {a.albedo + (b.albedo - a.albedo) * w, a.through + (b.through - a.through) * w};
     }
     if (t->kind == AlbedoTexture::Kind::Average) {
-      Rgb sum(0.0f);
-      for (size_t i = 0; i < t->children.size(); ++i) sum += t->keys[i] * albedo_at(textures, t->children[i], p);
+      Shown sum{Rgb(0.0f), Rgb(0.0f)};
+      for (size_t i = 0; i < t->children.size(); ++i) {
+        const Shown c = shown_at(textures, t->children[i], p);
+        sum.albedo += t->keys[i] * c.albedo, sum.through += t->keys[i] * c.through;
+      }
       return sum;
+    }
+    if (t->kind == AlbedoTexture::Kind::Layered) {
+      // Bottom first: each layer shows its albedo and passes `through` of what lies under it.
+      Shown under = shown_at(textures, t->children[0], p);
+      for (size_t i = 1; i < t->children.size(); ++i) {
+        const Shown top = shown_at(textures, t->children[i], p);
+        under = {top.albedo + top.through * under.albedo, top.through * under.through};
+      }
+      return under;
     }
     if (t->scalar.turbulence != DVec3(0.0)) p = Vec3(patterns::turbulence_warp(t->scalar, pd));
     int child = 0;
@@ -72,12 +89,15 @@ Rgb albedo_at(const std::vector<AlbedoTexture>& textures, int index, const Vec3&
       case AlbedoTexture::Kind::Checker: child = checker(p); break;
       case AlbedoTexture::Kind::Hexagon: child = hexagon(p); break;
       case AlbedoTexture::Kind::Brick: child = brick(p, t->brick_size, t->mortar); break;
-      case AlbedoTexture::Kind::Mapped:
-      case AlbedoTexture::Kind::Average:
-      case AlbedoTexture::Kind::Solid: break;
+      default: break;
     }
     t = &textures[static_cast<size_t>(t->children[static_cast<size_t>(child)])];
   }
+}
+}  // namespace
+
+Rgb albedo_at(const std::vector<AlbedoTexture>& textures, int index, const Vec3& world_p) {
+  return shown_at(textures, index, world_p).albedo;
 }
 
 }  // namespace ris

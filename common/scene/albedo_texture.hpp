@@ -11,12 +11,13 @@
 namespace ris {
 
 struct AlbedoTexture {
-  enum class Kind { Solid, Checker, Hexagon, Brick, Mapped, Average };
+  enum class Kind { Solid, Checker, Hexagon, Brick, Mapped, Average, Layered };
   Kind kind = Kind::Solid;
-  Rgb albedo{0.0f};           // Solid: the albedo (pigment x diffuse)
+  Rgb albedo{0.0f};           // Solid: the albedo (pigment x diffuse x (1 - filter - transmit))
+  Rgb through{0.0f};          // Solid in a layer over others: what it lets through (filter x pigment + transmit)
   Mat4 to_pattern{1.0f};      // the parent's space (the world for the root) to this pattern's space
   std::vector<int> children;  // Scene::textures indices: checker 2, hexagon 3, brick mortar then brick,
-                              // mapped and average one per map entry
+                              // mapped and average one per map entry, layered one per layer (bottom first)
   std::vector<float> keys;    // Mapped: the map's keys, ascending; Average: the weights, summing to 1
   patterns::ScalarPattern scalar;       // Mapped: the pattern; every kind: the turbulence warp
   Vec3 brick_size{8.0f, 3.0f, 4.5f};    // Brick
@@ -33,6 +34,8 @@ struct AlbedoTexture {
 //   mapped    v = patterns::pattern_value(scalar, p) looked up in the map: constant outside its keys,
 //             linear between
 //   average   the weighted sum of the entries' albedos at p
+//   layered   POV-Ray's layered textures: each layer's albedo plus what it lets through (filter x
+//             colour + transmit) of the albedo of the layers under it
 Rgb albedo_at(const std::vector<AlbedoTexture>& textures, int index, const Vec3& p);
 
 }  // namespace ris

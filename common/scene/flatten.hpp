@@ -63,8 +63,10 @@ class Flattener {
   const DBox& content() const { return content_; }
   // A pigment (a tree of patterns) to Scene::textures, leaves scaled by diffuse; to_pattern maps the
   // point it is evaluated at into the pigment's space. Returns the root's index.
+  // over_layer: the pigment is a layer over another (layered textures), so its filter and transmit
+  // let the layer under it show (AlbedoTexture::through); elsewhere they are an error.
   int compile_texture(const sdl::Pigment& pig, double diffuse, const sdl::DMat4& to_pattern,
-                      const sdl::SourcePos& at);
+                      const sdl::SourcePos& at, bool over_layer = false);
 
  private:
   void place(const sdl::NodePtr& n, Chain chain, const sdl::Texture* inherited,
@@ -74,6 +76,7 @@ class Flattener {
   sdl::Texture resolve_texture(const sdl::NodePtr& n, const sdl::Texture* inherited,
                                const sdl::Texture* override_tex);
   // A pigment pattern becomes an albedo texture placed by the chain (the object's space at clock 0).
+  int layered_material_of(const sdl::Texture& t, const sdl::Interior* in, const sdl::Node* n, const Chain* chain);
   int material_of(const sdl::Texture* tex, const sdl::Interior* in, const sdl::Node* n = nullptr,
                   const Chain* chain = nullptr);
   int intern(const Material& m);

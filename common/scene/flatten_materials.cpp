@@ -2,6 +2,8 @@
 // object { Declared pigment { } }) to a material of the scene, each distinct material stored once.
 #include "common/scene/flatten.hpp"
 
+#include <algorithm>
+
 #include "common/scene/material_build.hpp"
 
 namespace ris::flatten {
@@ -19,6 +21,7 @@ Texture Flattener::resolve_texture(const NodePtr& n, const Texture* inherited, c
 
 int Flattener::material_of(const Texture* tex, const Interior* in, const Node* n, const Chain* chain) {
   const Texture t = tex ? *tex : Texture{};
+  if (!t.below.empty()) return layered_material_of(t, in, n, chain);
   const Pigment* pig = t.pigment ? &*t.pigment : (p_.default_pigment ? &*p_.default_pigment : nullptr);
   if (pig && !pig->unsupported.empty()) throw SceneError(pig->unsupported_pos, pig->unsupported);
   Material m = build_material(t, in, p_.default_finish, p_.default_pigment);
@@ -35,13 +38,56 @@ int Flattener::material_of(const Texture* tex, const Interior* in, const Node* n
   return intern(m);
 }
 
+// Layered textures: one texture of layers, bottom first, each with its own pigment and finish's
+// diffuse. A layer's filter f and transmit t show the layers under it: albedo = c d (1 - f - t) +
+// (f c + t) x the albedo under it (POV-Ray's layering, per colour). The bottom layer is opaque; the
+// material keeps the top layer's lobes and the layers' mean albedo.
+int Flattener::layered_material_of(const Texture& t, const Interior* in, const Node* n, const Chain* chain) {
+  std::vector<const Texture*> layers;
+  for (const Texture& l : t.below) layers.push_back(&l);
+  layers.push_back(&t);
+  const SourcePos at = n ? n->pos : SourcePos{};
+  DMat4 object(1.0);
+  if (chain && moves(*chain, [](double) { return DMat4(1.0); }, object))
+    throw SceneError(at, "a layered texture on a moving object is outside the ris subset");
+  AlbedoTexture node;
+  node.kind = AlbedoTexture::Kind::Layered;
+  DVec3 mean(0.0);
+  for (size_t i = 0; i < layers.size(); ++i) {
+    const Texture& l = *layers[i];
+    const Pigment* pig = l.pigment ? &*l.pigment : (p_.default_pigment ? &*p_.default_pigment : nullptr);
+    if (pig && !pig->unsupported.empty()) throw SceneError(pig->unsupported_pos, pig->unsupported);
+    const Finish& f = l.finish ? *l.finish : p_.default_finish;
+    if (f.emission[0] > 0.0 || f.emission[1] > 0.0 || f.emission[2] > 0.0)
+      throw SceneError(at, "a layered texture with an emitting finish is outside the ris subset (emission is uniform)");
+    const Pigment black;
+    const Pigment& used = pig ? *pig : black;
+    node.children.push_back(compile_texture(used, f.diffuse, glm::inverse(object), at, i > 0));
+    const Color5& c = used.color;  // the layer's mean colour
+    const DVec3 rgb(c[0], c[1], c[2]);
+    mean = rgb * f.diffuse * std::max(0.0, 1.0 - c[3] - c[4]) + (c[3] * rgb + DVec3(c[4])) * mean;
+  }
+  s_.textures.push_back(node);
+  Texture top = t;
+  top.below.clear();
+  top.pigment = Pigment{};
+  Material m = build_material(top, in, p_.default_finish, p_.default_pigment);
+  m.albedo = glm::min(f3(mean, "the albedo (pigment x diffuse)"), Rgb(1.0f));
+  m.texture = static_cast<int>(s_.textures.size()) - 1;
+  return intern(m);
+}
+
 // One node of Scene::textures per pigment of the tree; a leaf's albedo is its colour x diffuse.
-int Flattener::compile_texture(const Pigment& pig, double diffuse, const DMat4& to_pattern, const SourcePos& at) {
+int Flattener::compile_texture(const Pigment& pig, double diffuse, const DMat4& to_pattern, const SourcePos& at,
+                               bool over_layer) {
   AlbedoTexture node;
   if (!pig.pattern) {
-    if (pig.color[3] > 0.0 || pig.color[4] > 0.0)
+    const double filter = pig.color[3], transmit = pig.color[4];
+    if ((filter > 0.0 || transmit > 0.0) && !over_layer)
       throw SceneError(at, "a pigment pattern with filter or transmit is outside the ris subset (a pattern is opaque)");
-    node.albedo = f3(DVec3(pig.color[0], pig.color[1], pig.color[2]) * diffuse, "the albedo (pigment x diffuse)");
+    const DVec3 rgb(pig.color[0], pig.color[1], pig.color[2]);
+    node.albedo = f3(rgb * diffuse * std::max(0.0, 1.0 - filter - transmit), "the albedo (pigment x diffuse)");
+    node.through = f3(filter * rgb + DVec3(transmit), "the filter x pigment + transmit");
     // An albedo above 1 reflects more than arrives: a map's colour x diffuse is clamped to [0, 1].
     if (glm::any(glm::greaterThan(node.albedo, Rgb(1.0f)))) {
       node.albedo = glm::min(node.albedo, Rgb(1.0f));
@@ -69,10 +115,10 @@ int Flattener::compile_texture(const Pigment& pig, double diffuse, const DMat4& 
     }
     double total_weight = 0.0;
     for (const auto& e : p.map) total_weight += e.first;
-    for (const Pigment& e : p.entries) node.children.push_back(compile_texture(e, diffuse, DMat4(1.0), at));
+    for (const Pigment& e : p.entries) node.children.push_back(compile_texture(e, diffuse, DMat4(1.0), at, over_layer));
     for (const auto& [key, e] : p.map) {
       node.keys.push_back(narrow(p.kind == Pattern::Kind::Average ? key / total_weight : key, "a map key"));
-      node.children.push_back(compile_texture(e, diffuse, DMat4(1.0), at));
+      node.children.push_back(compile_texture(e, diffuse, DMat4(1.0), at, over_layer));
     }
   }
   s_.textures.push_back(node);

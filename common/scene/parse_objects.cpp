@@ -189,11 +189,10 @@ bool Parser::parse_modifier(Node& n) {
     n.open = true;
   } else if (w == "texture") {
     Token k = take();
-    // POV-Ray layers a second texture over the first (layered textures, outside the subset): we
-    // keep only the last one and say so.
-    if (n.texture_keyword) warn(k.pos, "layered textures are outside the ris subset: only the last texture is used");
+    // POV-Ray layers a second texture over the first (layered textures).
+    Texture t = parse_texture_body();
+    n.texture = n.texture_keyword && n.texture ? layered(std::move(*n.texture), std::move(t)) : std::move(t);
     n.texture_keyword = true;
-    n.texture = parse_texture_body();
   } else if (w == "pigment") {
     take();
     if (!n.texture) n.texture = Texture{};

@@ -131,12 +131,27 @@ Texture Parser::parse_texture_body() {
     }
     else fail(k.pos, "texture item " + describe(k) + " is outside the ris subset (pigment, finish)");
   }
-  if (!moved.empty() && t.pigment && t.pigment->pattern) {
+  move_texture(t, moved);
+  return t;
+}
+
+void move_texture(Texture& t, const Transforms& moved) {
+  if (moved.empty()) return;
+  if (t.pigment && t.pigment->pattern) {
     auto pattern = std::make_shared<Pattern>(*t.pigment->pattern);
     pattern->transforms.insert(pattern->transforms.end(), moved.begin(), moved.end());
     t.pigment->pattern = pattern;
   }
-  return t;
+  for (Texture& layer : t.below) move_texture(layer, moved);
+}
+
+Texture layered(Texture under, Texture top) {
+  std::vector<Texture> layers = std::move(under.below);
+  under.below.clear();
+  layers.push_back(std::move(under));
+  for (Texture& l : top.below) layers.push_back(std::move(l));
+  top.below = std::move(layers);
+  return top;
 }
 
 }  // namespace ris::sdl

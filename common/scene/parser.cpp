@@ -298,11 +298,10 @@ Symbol Parser::parse_declare_rhs() {
       if (w == "texture") {
         s.kind = Symbol::Kind::Texture;
         s.texture = parse_texture_body();
-        // Layered textures (texture { } texture { } ...): as on an object, only the last is used.
+        // Layered textures (texture { } texture { } ...), as on an object.
         while (peek_raw().is_ident("texture")) {  // raw: a directive after the value runs after the #declare
-          const Token layer = take();
-          warn_once("layered", layer.pos, "layered textures are outside the ris subset: only the last texture is used");
-          s.texture = parse_texture_body();
+          take();
+          s.texture = layered(std::move(s.texture), parse_texture_body());
         }
       }
       if (w == "pigment") s.kind = Symbol::Kind::Pigment, s.pigment = parse_pigment_body();

@@ -171,6 +171,9 @@ inline constexpr int kMaxFrames = 512;  // files, macro calls and function calls
 inline constexpr long kMaxArrayItems = 1L << 24;
 inline constexpr size_t kMaxStringValue = 1u << 20;  // a string built by concat, substr ...
 
+// parse_texture.cpp: a texture's transforms move every layer's pattern; `top` layered over `under`.
+void move_texture(Texture& t, const Transforms& moved);
+Texture layered(Texture under, Texture top);
 bool is_continuous_pattern(const std::string& w);  // parse_patterns.cpp: gradient, wood, bozo, ...
 Color5 sampled_map_mean(const Pattern& p);         // a mapped pattern's mean colour over its values
 

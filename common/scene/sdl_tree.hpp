@@ -90,6 +90,7 @@ struct Pattern {
 struct Texture {
   std::optional<Pigment> pigment;
   std::optional<Finish> finish;
+  std::vector<Texture> below;  // layered textures (texture { } texture { }): the layers under this one, bottom first
 };
 
 struct Interior {
