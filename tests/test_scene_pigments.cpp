@@ -208,3 +208,21 @@ TEST_CASE("fog and text objects are left out with one warning each", "[unit]") {
   CHECK(fog == 1);
   CHECK(text == 1);
 }
+
+TEST_CASE("a texture checker alternates its two textures' albedos", "[unit]") {
+  // Each cell shows its texture's pigment x its own diffuse; the lobes are the first texture's,
+  // with one warning when the second's finish differs.
+  const Scene s = load_scene_from_string(
+      "plane { y, 0 texture { checker texture { pigment { rgb 1 } finish { diffuse 0.8 } }\n"
+      "  texture { pigment { rgb 0.5 } finish { diffuse 0.4 phong 0.5 } } translate x } }",
+      "p.pov");
+  const Material& m = s.materials.at(1);
+  REQUIRE(m.texture >= 0);
+  CHECK(albedo_at(s.textures, m.texture, Vec3(1.5f, 0.0f, 0.5f)).r == Approx(0.8f));       // cell 0 (moved by x)
+  CHECK(albedo_at(s.textures, m.texture, Vec3(0.5f, 0.0f, 0.5f)).r == Approx(0.5f * 0.4f));  // cell 1
+  CHECK(m.albedo.r == Approx(0.5f * (0.8f + 0.2f)));
+  CHECK(m.phong_ks == 0.0f);
+  int warned = 0;
+  for (const std::string& w : s.warnings) warned += w.find("texture checker") != std::string::npos;
+  CHECK(warned == 1);
+}

@@ -1,5 +1,7 @@
 // parse_texture: texture, finish and interior bodies (pigments: parse_pigment.cpp) with POV-Ray's
 // defaults (manual 3.4.6; docs/povray-semantics.md § 7), and #declare'd ones reused by name.
+#include <functional>
+
 #include "common/scene/parser_impl.hpp"
 
 namespace ris::sdl {
@@ -123,7 +125,8 @@ Texture Parser::parse_texture_body() {
     if (accept_punct("}")) break;
     if (parse_transform(moved)) continue;
     Token k = expect_ident("pigment or finish in a texture");
-    if (k.text == "pigment") t.pigment = parse_pigment_body();
+    if (k.text == "checker" && peek().is_ident("texture")) t = parse_texture_checker(k);
+    else if (k.text == "pigment") t.pigment = parse_pigment_body();
     else if (k.text == "finish") t.finish = parse_finish_body();
     else if (k.text == "normal") {
       skip_block(k.pos);
@@ -132,6 +135,52 @@ Texture Parser::parse_texture_body() {
     else fail(k.pos, "texture item " + describe(k) + " is outside the ris subset (pigment, finish)");
   }
   move_texture(t, moved);
+  return t;
+}
+
+Pigment map_colours(const Pigment& p, const std::function<void(Color5&)>& f) {
+  Pigment out = p;
+  f(out.color);
+  if (p.pattern) {
+    auto pat = std::make_shared<Pattern>(*p.pattern);
+    for (Pigment& e : pat->entries) e = map_colours(e, f);
+    for (auto& e : pat->map) e.second = map_colours(e.second, f);
+    out.pattern = pat;
+  }
+  return out;
+}
+
+// texture { checker texture { A } texture { B } }: the checker of the two textures' pigments, each
+// times its own diffuse over A's; the lobes (phong, reflection ...) are A's everywhere, with one
+// warning where B's finish differs.
+Texture Parser::parse_texture_checker(const Token& kw) {
+  Texture a, b;
+  expect_ident("texture");
+  a = parse_texture_body();
+  accept_punct(",");
+  if (!accept_ident("texture")) fail(peek().pos, "a texture checker takes two textures");
+  b = parse_texture_body();
+  if (!a.below.empty() || !b.below.empty()) fail(kw.pos, "layered textures in a texture checker are outside the ris subset");
+  const Finish fa = a.finish ? *a.finish : default_finish_, fb = b.finish ? *b.finish : default_finish_;
+  const Pigment black;
+  const Pigment pa = a.pigment ? *a.pigment : (default_pigment_ ? *default_pigment_ : black);
+  const Pigment pb = b.pigment ? *b.pigment : (default_pigment_ ? *default_pigment_ : black);
+  if (fb.phong != fa.phong || fb.phong_size != fa.phong_size || fb.reflection_max != fa.reflection_max ||
+      fb.emission != fa.emission)
+    warn_once("texture checker", kw.pos, "texture checker: the second texture's finish differs; ris uses the first's "
+                                          "lobes on both (the albedo follows each texture's diffuse)");
+  auto pat = std::make_shared<Pattern>();
+  pat->kind = Pattern::Kind::Checker;
+  const double factor = fa.diffuse > 0.0 ? fb.diffuse / fa.diffuse : 0.0;
+  pat->entries = {pa, map_colours(pb, [factor](Color5& c) { c[0] *= factor, c[1] *= factor, c[2] *= factor; })};
+  Texture t;
+  t.finish = fa;
+  t.pigment = Pigment{};
+  t.pigment->pattern = pat;
+  for (int i = 0; i < 5; ++i) t.pigment->color[i] = 0.5 * (pat->entries[0].color[i] + pat->entries[1].color[i]);
+  for (const Pigment* e : {&pa, &pb})
+    if (t.pigment->unsupported.empty() && !e->unsupported.empty())
+      t.pigment->unsupported = e->unsupported, t.pigment->unsupported_pos = e->unsupported_pos;
   return t;
 }
 

@@ -491,16 +491,10 @@ void Parser::skip_block(const SourcePos& pos) {
 namespace {
 // The pigment with every colour's filter and transmit set to 0; `dropped` tells whether there were any.
 Pigment opaque(const Pigment& p, bool& dropped) {
-  Pigment out = p;
-  if (out.color[3] != 0.0 || out.color[4] != 0.0) dropped = true;
-  out.color[3] = out.color[4] = 0.0;
-  if (p.pattern) {
-    auto pat = std::make_shared<Pattern>(*p.pattern);
-    for (Pigment& e : pat->entries) e = opaque(e, dropped);
-    for (auto& e : pat->map) e.second = opaque(e.second, dropped);
-    out.pattern = pat;
-  }
-  return out;
+  return map_colours(p, [&dropped](Color5& c) {
+    if (c[3] != 0.0 || c[4] != 0.0) dropped = true;
+    c[3] = c[4] = 0.0;
+  });
 }
 }  // namespace
 

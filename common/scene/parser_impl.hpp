@@ -173,6 +173,7 @@ inline constexpr size_t kMaxStringValue = 1u << 20;  // a string built by concat
 
 // parse_texture.cpp: a texture's transforms move every layer's pattern; `top` layered over `under`.
 void move_texture(Texture& t, const Transforms& moved);
+Pigment map_colours(const Pigment& p, const std::function<void(Color5&)>& f);  // f on every colour of the tree
 Texture layered(Texture under, Texture top);
 bool is_continuous_pattern(const std::string& w);  // parse_patterns.cpp: gradient, wood, bozo, ...
 Color5 sampled_map_mean(const Pattern& p);         // a mapped pattern's mean colour over its values
@@ -302,6 +303,7 @@ class Parser {
   // map, which a colour_map replaces), and the modifiers of a pattern's value (false: none of them).
   void parse_continuous_pattern(Pattern& pat, const Token& kw);
   bool parse_pattern_modifier(Pattern& pat, const Token& k);
+  Texture parse_texture_checker(const Token& kw);  // parse_texture.cpp: texture { checker texture { } texture { } }
   Finish parse_finish_body();
   Interior parse_interior_body();
   NodePtr parse_light_source(const Token& kw);
