@@ -27,7 +27,7 @@ int hexagon(const Vec3& p) {
   return static_cast<int>(k < 0 ? k + 3 : k);
 }
 
-double frac(double v) { return v - std::floor(v); }
+double frac(double v) { return v - std::floor(v); }  // brick's position within its cell
 
 // 0: mortar, 1: brick.
 int brick(const Vec3& p, const Vec3& size, float mortar) {
@@ -39,38 +39,65 @@ int brick(const Vec3& p, const Vec3& size, float mortar) {
   if (frac(z / size.z + shift) <= m / size.z) return 0;         // and along z
   return 1;
 }
-}  // namespace
 
-Rgb albedo_at(const std::vector<AlbedoTexture>& textures, int index, const Vec3& world_p) {
+// What a layer shows at p: its own (opaque) albedo, and what it lets through of the layers under it.
+struct Shown {
+  Rgb albedo, through;
+};
+
+Shown shown_at(const std::vector<AlbedoTexture>& textures, int index, const Vec3& world_p) {
   const AlbedoTexture* t = &textures[static_cast<size_t>(index)];
   Vec3 p = world_p;
   for (;;) {
-    if (t->kind == AlbedoTexture::Kind::Solid) return t->albedo;
+    if (t->kind == AlbedoTexture::Kind::Solid) return {t->albedo, t->through};
     p = Vec3(t->to_pattern * Vec4(p, 1.0f));
+    // Continuous patterns are evaluated in double (POV-Ray's noise lattice needs it); the
+    // turbulence warp of a cell pattern moves the point before the cells are found.
+    const DVec3 pd(p);
+    if (t->kind == AlbedoTexture::Kind::Mapped) {
+      const patterns::MapLookup m = patterns::search_map(t->keys, patterns::pattern_value(t->scalar, pd));
+      if (m.prev == m.cur) {
+        t = &textures[static_cast<size_t>(t->children[m.cur])];
+        continue;
+      }
+      // Linear between two entries: each may be a pattern itself, evaluated at p.
+      const Shown a = shown_at(textures, t->children[m.prev], p);
+      const Shown b = shown_at(textures, t->children[m.cur], p);
+      const float w = static_cast<float>(m.w);
+      return {a.albedo + (b.albedo - a.albedo) * w, a.through + (b.through - a.through) * w};
+    }
+    if (t->kind == AlbedoTexture::Kind::Average) {
+      Shown sum{Rgb(0.0f), Rgb(0.0f)};
+      for (size_t i = 0; i < t->children.size(); ++i) {
+        const Shown c = shown_at(textures, t->children[i], p);
+        sum.albedo += t->keys[i] * c.albedo, sum.through += t->keys[i] * c.through;
+      }
+      return sum;
+    }
+    if (t->kind == AlbedoTexture::Kind::Layered) {
+      // Bottom first: each layer shows its albedo and passes `through` of what lies under it.
+      Shown under = shown_at(textures, t->children[0], p);
+      for (size_t i = 1; i < t->children.size(); ++i) {
+        const Shown top = shown_at(textures, t->children[i], p);
+        under = {top.albedo + top.through * under.albedo, top.through * under.through};
+      }
+      return under;
+    }
+    if (t->scalar.turbulence != DVec3(0.0)) p = Vec3(patterns::turbulence_warp(t->scalar, pd));
     int child = 0;
     switch (t->kind) {
       case AlbedoTexture::Kind::Checker: child = checker(p); break;
       case AlbedoTexture::Kind::Hexagon: child = hexagon(p); break;
       case AlbedoTexture::Kind::Brick: child = brick(p, t->brick_size, t->mortar); break;
-      case AlbedoTexture::Kind::Gradient: {
-        const float v = static_cast<float>(frac(double(glm::dot(p, t->axis))));
-        const std::vector<float>& k = t->keys;
-        size_t i = 0;
-        while (i < k.size() && k[i] <= v) ++i;
-        if (i == 0 || i == k.size()) {
-          child = i == 0 ? 0 : static_cast<int>(k.size()) - 1;
-          break;
-        }
-        // Linear between entries i - 1 and i: each may be a pattern itself, evaluated at p.
-        const float w = k[i] > k[i - 1] ? (v - k[i - 1]) / (k[i] - k[i - 1]) : 1.0f;
-        const Rgb a = albedo_at(textures, t->children[i - 1], p);
-        const Rgb b = albedo_at(textures, t->children[i], p);
-        return a + (b - a) * w;
-      }
-      case AlbedoTexture::Kind::Solid: break;
+      default: break;
     }
     t = &textures[static_cast<size_t>(t->children[static_cast<size_t>(child)])];
   }
+}
+}  // namespace
+
+Rgb albedo_at(const std::vector<AlbedoTexture>& textures, int index, const Vec3& world_p) {
+  return shown_at(textures, index, world_p).albedo;
 }
 
 }  // namespace ris

@@ -69,8 +69,10 @@ class Flattener {
   const DBox& content() const { return content_; }
   // A pigment (a tree of patterns) to Scene::textures, leaves scaled by diffuse; to_pattern maps the
   // point it is evaluated at into the pigment's space. Returns the root's index.
+  // over_layer: the pigment is a layer over another (layered textures), so its filter and transmit
+  // let the layer under it show (AlbedoTexture::through); elsewhere they are an error.
   int compile_texture(const sdl::Pigment& pig, double diffuse, const sdl::DMat4& to_pattern,
-                      const sdl::SourcePos& at);
+                      const sdl::SourcePos& at, bool over_layer = false);
 
  private:
   void place(const sdl::NodePtr& n, Chain chain, const sdl::Texture* inherited,
@@ -80,6 +82,7 @@ class Flattener {
   sdl::Texture resolve_texture(const sdl::NodePtr& n, const sdl::Texture* inherited,
                                const sdl::Texture* override_tex);
   // A pigment pattern becomes an albedo texture placed by the chain (the object's space at clock 0).
+  int layered_material_of(const sdl::Texture& t, const sdl::Interior* in, const sdl::Node* n, const Chain* chain);
   int material_of(const sdl::Texture* tex, const sdl::Interior* in, const sdl::Node* n = nullptr,
                   const Chain* chain = nullptr);
   int intern(const Material& m);
@@ -138,6 +141,7 @@ class Flattener {
   void ris_light(const sdl::Node& n, const Chain& chain);
 
   void warn(const sdl::Node& n, const std::string& m);
+  bool albedo_clamp_warned_ = false;  // a pattern's albedo above 1 was clamped (warned once)
 
   Scene& s_;
   const sdl::ParsedScene& p_;
