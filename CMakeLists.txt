@@ -28,7 +28,9 @@ if(CMAKE_BUILD_TYPE STREQUAL "Release")
   # -O3, not -O2: at -O2 GCC leaves small helpers of every path vertex (Triangle::normal,
   # Bsdf::lobe_pmf) as calls. Both keep IEEE semantics (no -ffast-math: the stability suite
   # depends on them), so the images are the same bytes.
-  add_compile_options(-O3)
+  # -Wno-restrict: at -O3 GCC 12 warns falsely that std::string's operator+ copies overlapping
+  # memory (GCC bug 105329), which -Werror would turn into a failed build.
+  add_compile_options(-O3 -Wno-restrict)
 endif()
 if(NOT RIS_SIMD)
   add_compile_definitions(RIS_NO_SIMD=1)

@@ -48,6 +48,10 @@ bool shape_hit(const Scene& s, ShapeRef ref, const Ray& ray, Hit* hit) {
       return placed(s.polygons[ref.index].geom, s.polygons[ref.index]);
     case ShapeRef::Kind::Cone:
       return placed(s.cones[ref.index].geom, s.cones[ref.index]);
+    case ShapeRef::Kind::Torus:
+      return placed(s.tori[ref.index].geom, s.tori[ref.index]);
+    case ShapeRef::Kind::Quartic:
+      return placed(s.quartics[ref.index].geom, s.quartics[ref.index]);
     case ShapeRef::Kind::Plane:
       break;
   }
