@@ -84,6 +84,11 @@ Shown shown_at(const std::vector<AlbedoTexture>& textures, int index, const Vec3
       return under;
     }
     if (t->scalar.turbulence != DVec3(0.0)) p = Vec3(patterns::turbulence_warp(t->scalar, pd));
+    if (t->kind == AlbedoTexture::Kind::ImageMap) {
+      const Rgbft c = image_map_at(*t->image, DVec3(p));
+      const Rgb rgb(c[0], c[1], c[2]);
+      return {glm::min(rgb * t->diffuse * std::max(0.0f, 1.0f - c[3] - c[4]), Rgb(1.0f)), c[3] * rgb + Rgb(c[4])};
+    }
     int child = 0;
     switch (t->kind) {
       case AlbedoTexture::Kind::Checker: child = checker(p); break;

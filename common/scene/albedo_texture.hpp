@@ -1,17 +1,18 @@
 // albedo_texture: a Lambertian albedo that varies over a surface (POV-Ray's pigment patterns:
-// checker, hexagon, brick, the continuous patterns of patterns/scalar_pattern.hpp, average), in the scene model: nodes of a tree in Scene::textures,
+// checker, hexagon, brick, image_map, the continuous patterns of patterns/scalar_pattern.hpp, average), in the scene model: nodes of a tree in Scene::textures,
 // evaluated at a hit point by World::intersect so that every chapter shades with the same albedo.
 #pragma once
 
 #include <vector>
 
 #include "common/math.hpp"
+#include "common/scene/image_map.hpp"
 #include "common/scene/patterns/scalar_pattern.hpp"
 
 namespace ris {
 
 struct AlbedoTexture {
-  enum class Kind { Solid, Checker, Hexagon, Brick, Mapped, Average, Layered };
+  enum class Kind { Solid, Checker, Hexagon, Brick, Mapped, Average, Layered, ImageMap };
   Kind kind = Kind::Solid;
   Rgb albedo{0.0f};           // Solid: the albedo (pigment x diffuse x (1 - filter - transmit))
   Rgb through{0.0f};          // Solid in a layer over others: what it lets through (filter x pigment + transmit)
@@ -22,6 +23,8 @@ struct AlbedoTexture {
   patterns::ScalarPattern scalar;       // Mapped: the pattern; every kind: the turbulence warp
   Vec3 brick_size{8.0f, 3.0f, 4.5f};    // Brick
   float mortar = 0.5f;
+  std::shared_ptr<const ImageMap> image;  // ImageMap
+  float diffuse = 1.0f;                   // ImageMap: the finish's diffuse, times each texel's colour
 };
 
 // The albedo of texture `index` at world point p:
@@ -33,6 +36,8 @@ struct AlbedoTexture {
 //             other row offset by half a brick (POV-Ray's brick pattern)
 //   mapped    v = patterns::pattern_value(scalar, p) looked up in the map: constant outside its keys,
 //             linear between
+//   image_map the image's texel colour c at p (image_map.hpp) with its filter f and transmit t:
+//             albedo c x diffuse x (1 - f - t), clamped to 1, letting through f c + t
 //   average   the weighted sum of the entries' albedos at p
 //   layered   POV-Ray's layered textures: each layer's albedo plus what it lets through (filter x
 //             colour + transmit) of the albedo of the layers under it

@@ -112,6 +112,14 @@ int Flattener::compile_texture(const Pigment& pig, double diffuse, const DMat4& 
       case Pattern::Kind::Brick: node.kind = AlbedoTexture::Kind::Brick; break;
       case Pattern::Kind::Mapped: node.kind = AlbedoTexture::Kind::Mapped; break;
       case Pattern::Kind::Average: node.kind = AlbedoTexture::Kind::Average; break;
+      case Pattern::Kind::ImageMap: node.kind = AlbedoTexture::Kind::ImageMap; break;
+    }
+    if (p.kind == Pattern::Kind::ImageMap) {
+      if (!over_layer && image_map_transparent(*p.image))
+        throw SceneError(at, "an image_map with filter, transmit, alpha or once is outside the ris subset "
+                             "(a pattern is opaque) unless it is layered over another texture");
+      node.image = p.image;
+      node.diffuse = narrow(diffuse, "diffuse");
     }
     double total_weight = 0.0;
     for (const auto& e : p.map) total_weight += e.first;

@@ -1,7 +1,7 @@
 // parse_pigment: pigment { } bodies (POV-Ray 3.4.6.1): a solid colour, a declared pigment, or one of
-// the patterns ris evaluates (checker, hexagon, brick, average, and the continuous patterns of
+// the patterns ris evaluates (checker, hexagon, brick, average, image_map, and the continuous patterns of
 // parse_patterns.cpp with a colour or pigment map), with their transforms. Another pattern (crackle,
-// image_map, ...) is read past and remembered as unsupported: a scene may declare it (textures.inc
+// image_pattern, ...) is read past and remembered as unsupported: a scene may declare it (textures.inc
 // declares dozens), placing it on an object is the error.
 #include <algorithm>
 #include <cmath>
@@ -15,7 +15,7 @@ namespace {
 const std::set<std::string>& unsupported_patterns() {
   static const std::set<std::string> k = {
       "aoi", "boxed", "cells", "crackle", "cubic", "cylindrical", "density_file", "facets", "function",
-      "image_map", "image_pattern", "julia", "magnet", "mandel", "object", "pavement", "pigment_pattern",
+      "image_pattern", "julia", "magnet", "mandel", "object", "pavement", "pigment_pattern",
       "quilted", "slope", "spherical", "square", "tiling", "triangular"};
   return k;
 }
@@ -58,6 +58,11 @@ Color5 mean_color(const Pattern& p) {
       const double brick = std::max(0.0, f.x) * std::max(0.0, f.y) * std::max(0.0, f.z);
       add(p.entries[0].color, 1.0 - brick);
       add(p.entries[1].color, brick);
+      break;
+    }
+    case Pattern::Kind::ImageMap: {
+      const Rgbft c = image_map_mean(*p.image);
+      add({c[0], c[1], c[2], c[3], c[4]}, 1.0);
       break;
     }
     case Pattern::Kind::Average: {
@@ -158,6 +163,7 @@ bool Parser::parse_pattern(Pigment& p, const Token& kw) {
   else if (w == "hexagon") pat->kind = Pattern::Kind::Hexagon, entries = 3;
   else if (w == "brick") pat->kind = Pattern::Kind::Brick, entries = 2;
   else if (w == "average") pat->kind = Pattern::Kind::Average;
+  else if (w == "image_map") parse_image_map(*pat, kw);
   else if (is_continuous_pattern(w)) parse_continuous_pattern(*pat, kw);
   else return false;
   for (int i = 0; i < entries; ++i) {
@@ -207,7 +213,7 @@ Pigment Parser::parse_pigment_body() {
   if (peek().kind == Token::Kind::Ident) {
     const Token& t = peek();
     if (t.text == "checker" || t.text == "hexagon" || t.text == "brick" || t.text == "average" ||
-        is_continuous_pattern(t.text)) {
+        t.text == "image_map" || is_continuous_pattern(t.text)) {
       const Token kw = take();
       parse_pattern(p, kw);
     }

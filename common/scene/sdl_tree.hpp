@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "common/scene/expr.hpp"
+#include "common/scene/image_map.hpp"
 #include "common/scene/patterns/scalar_pattern.hpp"
 
 namespace ris::sdl {
@@ -75,15 +76,17 @@ struct Pigment {
 //   mapped    a continuous pattern's value (gradient, wood, bozo, ...: `scalar`) looked up in the
 //             colour or pigment map (`map`)
 //   average   the weighted mean of the pigment map's entries (keys are the weights)
+//   image_map an image laid onto the pattern's space (`image`, common/scene/image_map.hpp)
 // `scalar` also holds the turbulence every kind is warped by.
 struct Pattern {
-  enum class Kind { Checker, Hexagon, Brick, Mapped, Average };
+  enum class Kind { Checker, Hexagon, Brick, Mapped, Average, ImageMap };
   Kind kind = Kind::Checker;
   std::vector<Pigment> entries;                  // checker, hexagon, brick
   std::vector<std::pair<double, Pigment>> map;   // mapped, average: colour_map / pigment_map, keys ascending
   patterns::ScalarPattern scalar;
   DVec3 brick_size{8.0, 3.0, 4.5};
   double mortar = 0.5;
+  std::shared_ptr<const ImageMap> image;  // image_map
   Transforms transforms;
 };
 

@@ -1,0 +1,78 @@
+// parse_image_map: image_map { [png|jpeg] "file" map_type 0|1|2 interpolate 0|2|4 once
+// filter all F transmit all T } (POV-Ray 3.4.6.1.5). The file is found as POV-Ray finds it: the
+// scene file's folder, then the include path; each file is decoded once per scene and shared.
+// Other image formats, palette entries (filter N F), and map types 3, 5 and 7 are refused.
+#include <filesystem>
+#include <set>
+
+#include "common/scene/parser_impl.hpp"
+
+namespace ris::sdl {
+
+namespace {
+const std::set<std::string>& refused_formats() {
+  static const std::set<std::string> k = {"gif", "tga", "iff", "ppm", "pgm", "tiff", "sys", "exr", "hdr", "function"};
+  return k;
+}
+}  // namespace
+
+void Parser::parse_image_map(Pattern& pat, const Token& kw) {
+  namespace fs = std::filesystem;
+  pat.kind = Pattern::Kind::ImageMap;
+  expect_punct("{", "after image_map");
+  ImageMap m;
+  if (peek().kind == Token::Kind::Ident && refused_formats().count(peek().text))
+    fail(peek().pos, "image_map format '" + peek().text + "' is outside the ris subset (png, jpeg)");
+  if (peek().is_ident("png") || peek().is_ident("jpeg")) take();
+  const SourcePos file_pos = peek().pos;
+  const std::string name = parse_string("the image_map file name", true);
+  for (;;) {
+    if (accept_punct("}")) break;
+    const Token k = expect_ident("an image_map item or '}'");
+    const std::string& w = k.text;
+    if (w == "once") {
+      m.once = true;
+    } else if (w == "map_type") {
+      const SourcePos at = peek().pos;
+      const double t = parse_float("map_type");
+      if (t != 0.0 && t != 1.0 && t != 2.0)
+        fail(at, "image_map map_type must be 0 (planar), 1 (spherical) or 2 (cylindrical) in ris");
+      m.mapping = static_cast<ImageMap::Mapping>(static_cast<int>(t));
+    } else if (w == "interpolate") {
+      const SourcePos at = peek().pos;
+      const double i = parse_float("interpolate");
+      if (i != 0.0 && i != 2.0 && i != 4.0) fail(at, "image_map interpolate must be 0, 2 (bilinear) or 4 (normalised distance)");
+      m.interpolation = static_cast<ImageMap::Interpolation>(static_cast<int>(i));
+    } else if (w == "filter" || w == "transmit") {
+      if (!peek().is_ident("all"))
+        fail(peek().pos, "image_map " + w + " of a palette entry is outside the ris subset (use " + w + " all)");
+      take();
+      (w == "filter" ? m.filter_all : m.transmit_all) = static_cast<float>(parse_float(w.c_str()));
+    } else if (w == "gamma" || w == "premultiplied") {
+      fail(k.pos, "image_map " + w + " is outside the ris subset (8-bit images are decoded as sRGB)");
+    } else {
+      fail(k.pos, "unknown image_map item " + describe(k));
+    }
+  }
+  std::vector<fs::path> candidates;
+  candidates.push_back((file_pos.file ? fs::path(file_pos.file->path).parent_path() : fs::path()) / name);
+  for (const auto& dir : include_search_dirs(options_)) candidates.push_back(fs::path(dir) / name);
+  for (const auto& p : candidates) {
+    std::error_code ec;
+    if (!fs::is_regular_file(p, ec)) continue;
+    const std::string key = fs::absolute(p, ec).lexically_normal().string();
+    auto& cached = images_[key];
+    if (!cached) {
+      std::string error;
+      cached = decode_image_file(p.string(), &error);
+      if (!cached) fail(file_pos, error);
+    }
+    m.image = cached;
+    pat.image = std::make_shared<const ImageMap>(m);
+    return;
+  }
+  fail(file_pos, "image_map file '" + name + "' not found (searched the scene's folder and the include path)");
+  (void)kw;
+}
+
+}  // namespace ris::sdl

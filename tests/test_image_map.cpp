@@ -1,0 +1,188 @@
+// image_map (common/scene/image_map.hpp): a 4x2 PNG written here with stb_image_write, read by the
+// scene loader and looked up through the albedo it gives (diffuse 1): at texel centres (the texel,
+// sRGB-decoded: closed form), between centres (bilinear and normalised-distance weights: closed
+// forms), repeated outside the unit square, clear outside it under `once` (layered over a solid),
+// the spherical and cylindrical maps at chosen angles; a missing file is FILE:LINE:COL, exit 2.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <numbers>
+#include <unistd.h>
+
+#include "common/scene/loader.hpp"
+#include "tests/support/chapter_binary.hpp"
+
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wunused-function"
+#pragma GCC diagnostic ignored "-Wmissing-field-initializers"
+#pragma GCC diagnostic ignored "-Wsign-compare"
+#define STB_IMAGE_WRITE_STATIC
+#define STB_IMAGE_WRITE_IMPLEMENTATION
+#include <stb_image_write.h>
+#pragma GCC diagnostic pop
+
+using namespace ris;
+namespace fs = std::filesystem;
+
+namespace {
+constexpr int kW = 4, kH = 2;
+// The red channel of texel (column i, row j from the top); green and blue are fixed.
+constexpr unsigned char kRed[kH][kW] = {{0, 10, 128, 255}, {40, 200, 90, 170}};
+
+// IEC 61966-2-1's decoding, in double.
+double srgb_to_linear(int v) {
+  const double c = v / 255.0;
+  return c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4);
+}
+double texel(int i, int j) { return srgb_to_linear(kRed[j][i]); }
+
+// A folder of this process holding t.png (the texels above, opaque) and the scenes written into
+// it, removed when the process ends.
+struct Folder {
+  fs::path path = fs::path(RIS_TEST_OUTPUT_DIR) / ("image_map_" + std::to_string(getpid()));
+  ~Folder() {
+    std::error_code ec;
+    fs::remove_all(path, ec);
+  }
+};
+
+const std::string& folder() {
+  static const Folder owned;
+  static const std::string dir = [] {
+    const fs::path& d = owned.path;
+    fs::create_directories(d);
+    unsigned char px[kH][kW][3];
+    for (int j = 0; j < kH; ++j)
+      for (int i = 0; i < kW; ++i) px[j][i][0] = kRed[j][i], px[j][i][1] = 64, px[j][i][2] = 255;
+    REQUIRE(stbi_write_png((d / "t.png").c_str(), kW, kH, 3, px, kW * 3) != 0);
+    return d.string();
+  }();
+  return dir;
+}
+
+Scene scene_of(const std::string& text, const std::string& name = "s.pov") {
+  const std::string path = folder() + "/" + name;
+  std::ofstream(path) << text;
+  return load_scene(path);
+}
+
+// The red albedo at p of a plane with pigment { image_map { png "t.png" MODS } }.
+struct Mapped {
+  explicit Mapped(const std::string& mods)
+      : scene(scene_of("plane { z, 0 pigment { image_map { png \"t.png\" " + mods + " } } finish { diffuse 1 } }")) {}
+  double at(double x, double y, double z = 0.0) const {
+    return albedo_at(scene.textures, scene.materials.at(1).texture, Vec3(float(x), float(y), float(z))).r;
+  }
+  Scene scene;
+};
+
+// The planar map's point where image coordinates are (xc, yc): x right, y down, in texels.
+double px(double xc) { return xc / kW; }
+double py(double yc) { return 1.0 - yc / kH; }
+}  // namespace
+
+TEST_CASE("image_map shows each texel at its centre sRGB-decoded with the top row at the top", "[unit]") {
+  for (const char* mods : {"", "interpolate 2", "interpolate 4"}) {
+    const Mapped m(mods);
+    for (int j = 0; j < kH; ++j)
+      for (int i = 0; i < kW; ++i) {
+        INFO(mods << " texel " << i << "," << j);
+        CHECK(m.at(px(i + 0.5), py(j + 0.5)) == Approx(texel(i, j)).margin(1e-6));
+        // repeated over the plane, in every direction
+        CHECK(m.at(px(i + 0.5) + 2.0, py(j + 0.5) - 3.0) == Approx(texel(i, j)).margin(1e-6));
+      }
+  }
+  // POV-Ray 3.7 renders the value 128 of a PNG as 55 of 255 (File_Gamma 1, assumed_gamma 1).
+  CHECK(std::abs(texel(2, 0) * 255.0 - 55.0) < 0.5);
+  const Mapped nearest("");
+  CHECK(nearest.at(px(2.9), py(0.1)) == Approx(texel(2, 0)).margin(1e-6));  // the texel's whole square
+}
+
+TEST_CASE("image_map interpolate 2 is bilinear between texel centres and wraps at the edges", "[unit]") {
+  const Mapped m("interpolate 2");
+  auto bilinear = [](int i0, int i1, int j0, int j1, double a, double b) {
+    return (1 - a) * (1 - b) * texel(i0, j0) + a * (1 - b) * texel(i1, j0) + (1 - a) * b * texel(i0, j1) +
+           a * b * texel(i1, j1);
+  };
+  for (const auto& [a, b] : {std::pair{0.25, 0.6}, {0.8, 0.1}, {0.5, 0.5}}) {
+    INFO(a << " " << b);
+    CHECK(m.at(px(1.5 + a), py(0.5 + b)) == Approx(bilinear(1, 2, 0, 1, a, b)).margin(1e-6));
+    // between the last column and the first (the image repeats)
+    CHECK(m.at(px(3.5 + a), py(0.5 + b)) == Approx(bilinear(3, 0, 0, 1, a, b)).margin(1e-6));
+  }
+}
+
+TEST_CASE("image_map interpolate 4 weights the four centres by inverse squared distance", "[unit]") {
+  const Mapped m("interpolate 4");
+  const double a = 0.3, b = 0.2;  // from centre (1, 0) towards (2, 1)
+  const double w[4] = {1 / (a * a + b * b), 1 / ((1 - a) * (1 - a) + b * b), 1 / (a * a + (1 - b) * (1 - b)),
+                       1 / ((1 - a) * (1 - a) + (1 - b) * (1 - b))};
+  const double expected = (w[0] * texel(1, 0) + w[1] * texel(2, 0) + w[2] * texel(1, 1) + w[3] * texel(2, 1)) /
+                          (w[0] + w[1] + w[2] + w[3]);
+  CHECK(m.at(px(1.5 + a), py(0.5 + b)) == Approx(expected).margin(1e-6));
+}
+
+TEST_CASE("image_map once is clear outside the unit square so the layer under it shows", "[unit]") {
+  const Scene s = scene_of(
+      "plane { z, 0 texture { pigment { rgb <0.25, 0.5, 0.75> } finish { diffuse 1 } }\n"
+      "  texture { pigment { image_map { png \"t.png\" once } } finish { diffuse 1 } } }");
+  const int tex = s.materials.at(1).texture;
+  auto red = [&](double x, double y) { return albedo_at(s.textures, tex, Vec3(float(x), float(y), 0.0f)).r; };
+  CHECK(red(px(1.5), py(0.5)) == Approx(texel(1, 0)).margin(1e-6));
+  CHECK(red(px(1.5) + 1.0, py(0.5)) == Approx(0.25).margin(1e-6));
+  CHECK(red(px(1.5), py(0.5) - 1.0) == Approx(0.25).margin(1e-6));
+  // Without once the same layer repeats.
+  const Scene r = scene_of(
+      "plane { z, 0 texture { pigment { rgb <0.25, 0.5, 0.75> } finish { diffuse 1 } }\n"
+      "  texture { pigment { image_map { png \"t.png\" } } finish { diffuse 1 } } }");
+  CHECK(albedo_at(r.textures, r.materials.at(1).texture, Vec3(float(px(1.5) + 1.0), float(py(0.5)), 0.0f)).r ==
+        Approx(texel(1, 0)).margin(1e-6));
+  // A single layer with once would show what lies behind the surface: refused.
+  CHECK_THROWS_AS(scene_of("plane { z, 0 pigment { image_map { png \"t.png\" once } } }"), SceneError);
+  CHECK_THROWS_AS(scene_of("plane { z, 0 pigment { image_map { png \"t.png\" transmit all 0.5 } } }"), SceneError);
+}
+
+TEST_CASE("image_map map_type 1 and 2 wrap the image about the y axis", "[unit]") {
+  const double two_pi = 2.0 * std::numbers::pi;
+  {  // spherical: u = the turn from +x towards +z, v = 1/2 + latitude / pi
+    const Mapped m("map_type 1");
+    const double turn = 0.375, lat = std::numbers::pi / 4;  // u 1.5 texels, v 0.75: row 0
+    const double r = 2.5;
+    CHECK(m.at(r * std::cos(lat) * std::cos(two_pi * turn), r * std::sin(lat), r * std::cos(lat) * std::sin(two_pi * turn)) ==
+          Approx(texel(1, 0)).margin(1e-6));
+  }
+  {  // cylindrical: u as above, v = y, repeated along y
+    const Mapped m("map_type 2");
+    const double turn = 0.625;  // u 2.5 texels; y 0.25: row 1
+    CHECK(m.at(3 * std::cos(two_pi * turn), 0.25, 3 * std::sin(two_pi * turn)) == Approx(texel(2, 1)).margin(1e-6));
+    CHECK(m.at(3 * std::cos(two_pi * turn), 1.25, 3 * std::sin(two_pi * turn)) == Approx(texel(2, 1)).margin(1e-6));
+  }
+}
+
+TEST_CASE("image_map files are decoded once per scene and shared", "[unit]") {
+  const Scene s = scene_of(
+      "plane { z, 0 pigment { image_map { png \"t.png\" } } finish { diffuse 1 } }\n"
+      "sphere { 0, 1 pigment { image_map { png \"./t.png\" interpolate 2 } scale 2 } finish { diffuse 0.5 } }");
+  std::vector<const ImageTexels*> images;
+  for (const AlbedoTexture& t : s.textures)
+    if (t.kind == AlbedoTexture::Kind::ImageMap) images.push_back(t.image->image.get());
+  REQUIRE(images.size() == 2);
+  CHECK(images[0] == images[1]);
+}
+
+TEST_CASE("a missing or refused image_map file is FILE:LINE:COL with exit 2", "[unit]") {
+  const std::string scene = folder() + "/missing.pov";
+  std::ofstream(scene) << "#version 3.7;\n"
+                          "plane { z, 0\n"
+                          "  pigment { image_map { png \"absent.png\" } } }\n";
+  const std::string err = folder() + "/missing.err";
+  const int raw = std::system((test::bin("ris_scene") + " " + scene + " > /dev/null 2> " + err).c_str());
+  CHECK(WIFEXITED(raw));
+  CHECK(WEXITSTATUS(raw) == 2);
+  CHECK(test::slurp(err).find(scene + ":3:29: error: image_map file 'absent.png' not found") != std::string::npos);
+  std::ofstream(folder() + "/bad.png") << "not an image";
+  CHECK_THROWS_WITH(scene_of("plane { z, 0 pigment { image_map { png \"bad.png\" } } }"), Catch::Contains("cannot decode"));
+  CHECK_THROWS_WITH(scene_of("plane { z, 0 pigment { image_map { gif \"t.gif\" } } }"), Catch::Contains("outside the ris subset"));
+}
