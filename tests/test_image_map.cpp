@@ -1,7 +1,7 @@
 // image_map (common/scene/image_map.hpp): a 4x2 PNG written here with stb_image_write, read by the
 // scene loader and looked up through the albedo it gives (diffuse 1): at texel centres (the texel,
 // sRGB-decoded: closed form), between centres (bilinear and normalised-distance weights: closed
-// forms), repeated outside the unit square, clear outside it under `once` (layered over a solid),
+// forms), decoded with `gamma G`, repeated outside the unit square, clear outside it under `once` (layered over a solid),
 // the spherical and cylindrical maps at chosen angles; a missing file is FILE:LINE:COL, exit 2.
 #include <catch2/catch.hpp>
 
@@ -96,6 +96,10 @@ TEST_CASE("image_map shows each texel at its centre sRGB-decoded with the top ro
   }
   // POV-Ray 3.7 renders the value 128 of a PNG as 55 of 255 (File_Gamma 1, assumed_gamma 1).
   CHECK(std::abs(texel(2, 0) * 255.0 - 55.0) < 0.5);
+  // `gamma G` decodes (v / 255)^G instead (povray 3.7: 128 with gamma 2.2 renders as 56 of 255).
+  const Mapped gamma("gamma 2.2");
+  for (int i = 0; i < kW; ++i)
+    CHECK(gamma.at(px(i + 0.5), py(1.5)) == Approx(std::pow(kRed[1][i] / 255.0, 2.2)).margin(1e-6));
   const Mapped nearest("");
   CHECK(nearest.at(px(2.9), py(0.1)) == Approx(texel(2, 0)).margin(1e-6));  // the texel's whole square
 }
@@ -185,4 +189,9 @@ TEST_CASE("a missing or refused image_map file is FILE:LINE:COL with exit 2", "[
   std::ofstream(folder() + "/bad.png") << "not an image";
   CHECK_THROWS_WITH(scene_of("plane { z, 0 pigment { image_map { png \"bad.png\" } } }"), Catch::Contains("cannot decode"));
   CHECK_THROWS_WITH(scene_of("plane { z, 0 pigment { image_map { gif \"t.gif\" } } }"), Catch::Contains("outside the ris subset"));
+  // POV-Ray 3.7 refuses interpolate 0 ("Invalid interpolate value"); bicubic is not evaluated.
+  CHECK_THROWS_WITH(scene_of("plane { z, 0 pigment { image_map { png \"t.png\" interpolate 0 } } }"),
+                    Catch::Contains("invalid image_map interpolate"));
+  CHECK_THROWS_WITH(scene_of("plane { z, 0 pigment { image_map { png \"t.png\" interpolate 3 } } }"),
+                    Catch::Contains("outside the ris subset"));
 }

@@ -1,6 +1,7 @@
 // image_file: a PNG or JPEG decoded with stb_image into linear texels (image_map.hpp). POV-Ray 3.7
 // decodes an 8-bit PNG or JPEG as sRGB under assumed_gamma 1 (checked with povray: the value 128
-// renders as 55 = 255 x srgb_to_linear(128/255) with File_Gamma 1). Alpha becomes transmit 1 - a.
+// renders as 55 = 255 x srgb_to_linear(128/255) with File_Gamma 1); `gamma G` decodes (v/255)^G
+// instead. Alpha becomes transmit 1 - a.
 #include <cmath>
 
 #include "common/scene/image_map.hpp"
@@ -25,7 +26,7 @@ float srgb_to_linear(float c) {
 }
 }  // namespace
 
-std::shared_ptr<const ImageTexels> decode_image_file(const std::string& path, std::string* error) {
+std::shared_ptr<const ImageTexels> decode_image_file(const std::string& path, double gamma, std::string* error) {
   int w = 0, h = 0, channels = 0;
   unsigned char* data = stbi_load(path.c_str(), &w, &h, &channels, 4);
   if (!data) {
@@ -36,7 +37,10 @@ std::shared_ptr<const ImageTexels> decode_image_file(const std::string& path, st
   img->width = w, img->height = h;
   img->rgbft.resize(static_cast<size_t>(w) * static_cast<size_t>(h));
   float linear[256];
-  for (int i = 0; i < 256; ++i) linear[i] = srgb_to_linear(static_cast<float>(i) / 255.0f);
+  for (int i = 0; i < 256; ++i) {
+    const float c = static_cast<float>(i) / 255.0f;
+    linear[i] = gamma == 0.0 ? srgb_to_linear(c) : static_cast<float>(std::pow(double(c), gamma));
+  }
   for (size_t i = 0; i < img->rgbft.size(); ++i) {
     const unsigned char* px = data + 4 * i;
     img->rgbft[i] = {linear[px[0]], linear[px[1]], linear[px[2]], 0.0f, 1.0f - static_cast<float>(px[3]) / 255.0f};

@@ -16,7 +16,8 @@ namespace ris {
 using Rgbft = std::array<float, 5>;
 
 // The decoded image: row 0 is the image's top row; colours linear (8-bit values sRGB-decoded, as
-// POV-Ray 3.7 reads a PNG or JPEG under assumed_gamma 1), transmit = 1 - alpha.
+// POV-Ray 3.7 reads a PNG or JPEG under assumed_gamma 1, or by the image_map's `gamma G`),
+// transmit = 1 - alpha.
 struct ImageTexels {
   int width = 0, height = 0;
   std::vector<Rgbft> rgbft;  // width x height, row-major
@@ -24,7 +25,7 @@ struct ImageTexels {
 
 struct ImageMap {
   enum class Mapping { Planar = 0, Spherical = 1, Cylindrical = 2 };
-  enum class Interpolation { Nearest = 0, Bilinear = 2, NormalizedDistance = 4 };
+  enum class Interpolation { Nearest = 0, Bilinear = 2, NormalizedDistance = 4 };  // `interpolate N`; none: Nearest
   std::shared_ptr<const ImageTexels> image;
   Mapping mapping = Mapping::Planar;
   Interpolation interpolation = Interpolation::Nearest;
@@ -39,7 +40,8 @@ bool image_map_transparent(const ImageMap& m);
 // The texels' mean rgbft.
 Rgbft image_map_mean(const ImageMap& m);
 
-// PNG or JPEG decoded with stb_image; null with *error set when the file cannot be decoded.
-std::shared_ptr<const ImageTexels> decode_image_file(const std::string& path, std::string* error);
+// PNG or JPEG decoded with stb_image, its 8-bit values v to (v / 255)^gamma, or sRGB-decoded
+// when gamma is 0; null with *error set when the file cannot be decoded.
+std::shared_ptr<const ImageTexels> decode_image_file(const std::string& path, double gamma, std::string* error);
 
 }  // namespace ris

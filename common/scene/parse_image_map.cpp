@@ -1,7 +1,8 @@
-// parse_image_map: image_map { [png|jpeg] "file" map_type 0|1|2 interpolate 0|2|4 once
+// parse_image_map: image_map { [png|jpeg] "file" gamma G|srgb map_type 0|1|2 interpolate 2|4 once
 // filter all F transmit all T } (POV-Ray 3.4.6.1.5). The file is found as POV-Ray finds it: the
 // scene file's folder, then the include path; each file is decoded once per scene and shared.
-// Other image formats, palette entries (filter N F), and map types 3, 5 and 7 are refused.
+// Other image formats, palette entries (filter N F), bicubic interpolation (3) and map types 3, 5
+// and 7 are refused; interpolate 0 is an error, as in POV-Ray 3.7 (no interpolate: the nearest texel).
 #include <filesystem>
 #include <set>
 
@@ -16,11 +17,12 @@ const std::set<std::string>& refused_formats() {
 }
 }  // namespace
 
-void Parser::parse_image_map(Pattern& pat, const Token& kw) {
+void Parser::parse_image_map(Pattern& pat) {
   namespace fs = std::filesystem;
   pat.kind = Pattern::Kind::ImageMap;
   expect_punct("{", "after image_map");
   ImageMap m;
+  double gamma = 0.0;  // 0: sRGB, POV-Ray 3.7's default for PNG and JPEG
   if (peek().kind == Token::Kind::Ident && refused_formats().count(peek().text))
     fail(peek().pos, "image_map format '" + peek().text + "' is outside the ris subset (png, jpeg)");
   if (peek().is_ident("png") || peek().is_ident("jpeg")) take();
@@ -41,15 +43,25 @@ void Parser::parse_image_map(Pattern& pat, const Token& kw) {
     } else if (w == "interpolate") {
       const SourcePos at = peek().pos;
       const double i = parse_float("interpolate");
-      if (i != 0.0 && i != 2.0 && i != 4.0) fail(at, "image_map interpolate must be 0, 2 (bilinear) or 4 (normalised distance)");
+      if (i == 3.0) fail(at, "image_map interpolate 3 (bicubic) is outside the ris subset (2, 4)");
+      if (i != 2.0 && i != 4.0) fail(at, "invalid image_map interpolate value: 2 (bilinear) or 4 (normalised distance)");
       m.interpolation = static_cast<ImageMap::Interpolation>(static_cast<int>(i));
     } else if (w == "filter" || w == "transmit") {
       if (!peek().is_ident("all"))
         fail(peek().pos, "image_map " + w + " of a palette entry is outside the ris subset (use " + w + " all)");
       take();
       (w == "filter" ? m.filter_all : m.transmit_all) = static_cast<float>(parse_float(w.c_str()));
-    } else if (w == "gamma" || w == "premultiplied") {
-      fail(k.pos, "image_map " + w + " is outside the ris subset (8-bit images are decoded as sRGB)");
+    } else if (w == "gamma") {
+      if (peek().is_ident("srgb")) {
+        take();
+        gamma = 0.0;
+      } else {
+        const SourcePos at = peek().pos;
+        gamma = parse_float("gamma");
+        if (!(gamma > 0.0)) fail(at, "image_map gamma must be positive (or srgb)");
+      }
+    } else if (w == "premultiplied") {
+      fail(k.pos, "image_map premultiplied is outside the ris subset (alpha is read as not premultiplied)");
     } else {
       fail(k.pos, "unknown image_map item " + describe(k));
     }
@@ -60,11 +72,11 @@ void Parser::parse_image_map(Pattern& pat, const Token& kw) {
   for (const auto& p : candidates) {
     std::error_code ec;
     if (!fs::is_regular_file(p, ec)) continue;
-    const std::string key = fs::absolute(p, ec).lexically_normal().string();
+    const std::string key = fs::absolute(p, ec).lexically_normal().string() + " gamma " + std::to_string(gamma);
     auto& cached = images_[key];
     if (!cached) {
       std::string error;
-      cached = decode_image_file(p.string(), &error);
+      cached = decode_image_file(p.string(), gamma, &error);
       if (!cached) fail(file_pos, error);
     }
     m.image = cached;
@@ -72,7 +84,6 @@ void Parser::parse_image_map(Pattern& pat, const Token& kw) {
     return;
   }
   fail(file_pos, "image_map file '" + name + "' not found (searched the scene's folder and the include path)");
-  (void)kw;
 }
 
 }  // namespace ris::sdl

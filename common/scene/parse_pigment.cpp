@@ -163,7 +163,7 @@ bool Parser::parse_pattern(Pigment& p, const Token& kw) {
   else if (w == "hexagon") pat->kind = Pattern::Kind::Hexagon, entries = 3;
   else if (w == "brick") pat->kind = Pattern::Kind::Brick, entries = 2;
   else if (w == "average") pat->kind = Pattern::Kind::Average;
-  else if (w == "image_map") parse_image_map(*pat, kw);
+  else if (w == "image_map") parse_image_map(*pat);
   else if (is_continuous_pattern(w)) parse_continuous_pattern(*pat, kw);
   else return false;
   for (int i = 0; i < entries; ++i) {

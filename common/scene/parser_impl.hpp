@@ -306,7 +306,7 @@ class Parser {
   // map, which a colour_map replaces), and the modifiers of a pattern's value (false: none of them).
   void parse_continuous_pattern(Pattern& pat, const Token& kw);
   bool parse_pattern_modifier(Pattern& pat, const Token& k);
-  void parse_image_map(Pattern& pat, const Token& kw);  // parse_image_map.cpp: after the keyword
+  void parse_image_map(Pattern& pat);  // parse_image_map.cpp: the body after the keyword
   Texture parse_texture_checker(const Token& kw);  // parse_texture.cpp: texture { checker texture { } texture { } }
   Finish parse_finish_body();
   Interior parse_interior_body();
@@ -341,7 +341,7 @@ class Parser {
   std::optional<Pigment> default_pigment_;
   std::vector<std::string> warned_;  // features warned about once
   ParsedScene out_;
-  std::map<std::string, std::shared_ptr<const ImageTexels>> images_;  // image_map files by path, decoded once
+  std::map<std::string, std::shared_ptr<const ImageTexels>> images_;  // image_map files by path and gamma, decoded once
 };
 
 bool is_object_keyword(const std::string& w);
