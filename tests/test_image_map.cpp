@@ -168,12 +168,14 @@ TEST_CASE("image_map map_type 1 and 2 wrap the image about the y axis", "[unit]"
 TEST_CASE("image_map files are decoded once per scene and shared", "[unit]") {
   const Scene s = scene_of(
       "plane { z, 0 pigment { image_map { png \"t.png\" } } finish { diffuse 1 } }\n"
-      "sphere { 0, 1 pigment { image_map { png \"./t.png\" interpolate 2 } scale 2 } finish { diffuse 0.5 } }");
+      "sphere { 0, 1 pigment { image_map { png \"./t.png\" interpolate 2 } scale 2 } finish { diffuse 0.5 } }\n"
+      "sphere { 0, 1 pigment { image_map { \"t\" } } finish { diffuse 0.5 } }");
   std::vector<const ImageTexels*> images;
   for (const AlbedoTexture& t : s.textures)
     if (t.kind == AlbedoTexture::Kind::ImageMap) images.push_back(t.image->image.get());
-  REQUIRE(images.size() == 2);
+  REQUIRE(images.size() == 3);  // the last named without its extension, as POV-Ray allows
   CHECK(images[0] == images[1]);
+  CHECK(images[0] == images[2]);
 }
 
 TEST_CASE("a missing or refused image_map file is FILE:LINE:COL with exit 2", "[unit]") {

@@ -1,6 +1,7 @@
 // parse_image_map: image_map { [png|jpeg] "file" gamma G|srgb map_type 0|1|2 interpolate 2|4 once
 // filter all F transmit all T } (POV-Ray 3.4.6.1.5). The file is found as POV-Ray finds it: the
-// scene file's folder, then the include path; each file is decoded once per scene and shared.
+// scene file's folder, then the include path (a name without extension also with .png, .jpg,
+// .jpeg); each file is decoded once per scene and gamma, and shared.
 // Other image formats, palette entries (filter N F), bicubic interpolation (3) and map types 3, 5
 // and 7 are refused; interpolate 0 is an error, as in POV-Ray 3.7 (no interpolate: the nearest texel).
 #include <filesystem>
@@ -25,7 +26,8 @@ void Parser::parse_image_map(Pattern& pat) {
   double gamma = 0.0;  // 0: sRGB, POV-Ray 3.7's default for PNG and JPEG
   if (peek().kind == Token::Kind::Ident && refused_formats().count(peek().text))
     fail(peek().pos, "image_map format '" + peek().text + "' is outside the ris subset (png, jpeg)");
-  if (peek().is_ident("png") || peek().is_ident("jpeg")) take();
+  std::string format;  // "": named by the file
+  if (peek().is_ident("png") || peek().is_ident("jpeg")) format = take().text;
   const SourcePos file_pos = peek().pos;
   const std::string name = parse_string("the image_map file name", true);
   for (;;) {
@@ -66,9 +68,17 @@ void Parser::parse_image_map(Pattern& pat) {
       fail(k.pos, "unknown image_map item " + describe(k));
     }
   }
+  // A name without an extension is also tried with its format's extensions (any of them without one).
+  std::vector<std::string> names = {name};
+  if (fs::path(name).extension().empty()) {
+    if (format != "jpeg") names.push_back(name + ".png");
+    if (format != "png") names.push_back(name + ".jpg"), names.push_back(name + ".jpeg");
+  }
+  std::vector<fs::path> dirs = {file_pos.file ? fs::path(file_pos.file->path).parent_path() : fs::path()};
+  for (const auto& dir : include_search_dirs(options_)) dirs.emplace_back(dir);
   std::vector<fs::path> candidates;
-  candidates.push_back((file_pos.file ? fs::path(file_pos.file->path).parent_path() : fs::path()) / name);
-  for (const auto& dir : include_search_dirs(options_)) candidates.push_back(fs::path(dir) / name);
+  for (const fs::path& dir : dirs)
+    for (const std::string& n : names) candidates.push_back(dir / n);
   for (const auto& p : candidates) {
     std::error_code ec;
     if (!fs::is_regular_file(p, ec)) continue;
