@@ -133,7 +133,9 @@ struct PathMis {
 
       // --- throughput update (its MIS weight is applied where the ray finds emission) ---
       if (!update_throughput(bs, &beta)) break;  // a NaN goes on, to be counted by the film
-      prev = PrevVertex{x, bs.pdf_sa, bs.delta};
+      prev.p = x;
+      prev.pdf_sa = bs.pdf_sa;
+      prev.specular = bs.delta;
       ray = extend_ray(hit.hit, x, wo, bs.wi);
     }
     return L;

@@ -138,7 +138,9 @@ struct PathTracerRR {
       if (record) record->record(L, beta, *rays);
 
       // x: where next_event() sampled the lights; the pdf as the emission's weight needs it.
-      prev = PrevVertex{x, q_mis * bs.pdf_sa, bs.delta};
+      prev.p = x;
+      prev.pdf_sa = q_mis * bs.pdf_sa;
+      prev.specular = bs.delta;
       ray = extend_ray(h.hit, x, wo, bs.wi);
     }
     return L;

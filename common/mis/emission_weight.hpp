@@ -20,6 +20,8 @@
 namespace ris {
 
 // How the previous vertex extended the path, for the weight of the emission found at its end.
+// The path loops set its fields one by one: GCC 12 builds `prev = PrevVertex{...}` as a temporary
+// whose 16-byte reload cannot be forwarded from its two narrower stores, a stall per vertex.
 struct PrevVertex {
   Vec3 p{0.0f};        // x_{k-1}, as the receiver light sampling used there
   float pdf_sa = 0.0f; // the BSDF's pdf of the direction taken (per steradian)
