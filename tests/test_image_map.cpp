@@ -6,6 +6,7 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <numbers>
@@ -37,6 +38,29 @@ double srgb_to_linear(int v) {
   return c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4);
 }
 double texel(int i, int j) { return srgb_to_linear(kRed[j][i]); }
+
+// PNG's chunk CRC (ISO/IEC 15948 annex D), bit by bit.
+std::uint32_t png_crc(const std::string& bytes) {
+  std::uint32_t c = 0xffffffffu;
+  for (unsigned char b : bytes) {
+    c ^= b;
+    for (int k = 0; k < 8; ++k) c = (c & 1u) ? 0xedb88320u ^ (c >> 1) : c >> 1;
+  }
+  return c ^ 0xffffffffu;
+}
+std::string big_endian(std::uint32_t v) {
+  return {char(v >> 24), char((v >> 16) & 0xff), char((v >> 8) & 0xff), char(v & 0xff)};
+}
+// One PNG chunk: length, type, data, CRC over type and data.
+std::string png_chunk(const std::string& type, const std::string& data) {
+  return big_endian(std::uint32_t(data.size())) + type + data + big_endian(png_crc(type + data));
+}
+const std::string kPngSignature = "\x89PNG\r\n\x1a\n";
+// A PNG of only a header claiming w x h RGB texels of 8 bits, and its end: no pixel data.
+std::string png_header_only(std::uint32_t w, std::uint32_t h) {
+  return kPngSignature + png_chunk("IHDR", big_endian(w) + big_endian(h) + std::string("\x08\x02\0\0\0", 5)) +
+         png_chunk("IEND", "");
+}
 
 // A folder of this process holding t.png (the texels above, opaque) and the scenes written into
 // it, removed when the process ends.
@@ -196,4 +220,29 @@ TEST_CASE("a missing or refused image_map file is FILE:LINE:COL with exit 2", "[
                     Catch::Contains("invalid image_map interpolate"));
   CHECK_THROWS_WITH(scene_of("plane { z, 0 pigment { image_map { png \"t.png\" interpolate 3 } } }"),
                     Catch::Contains("outside the ris subset"));
+}
+
+TEST_CASE("an image_map whose header claims more texels than the size guard is FILE:LINE:COL with exit 2", "[unit]") {
+  // 16000 x 16000 texels would decode to about 5.7 GiB: refused from the header, nothing allocated
+  // (stb_image itself refuses only 8-bit copies above 1 GiB).
+  std::ofstream(folder() + "/huge.png", std::ios::binary) << png_header_only(16000, 16000);
+  const std::string scene = folder() + "/huge.pov";
+  std::ofstream(scene) << "plane { z, 0\n  pigment { image_map { png \"huge.png\" } } }\n";
+  const std::string err = folder() + "/huge.err";
+  const int raw = std::system((test::bin("ris_scene") + " " + scene + " > /dev/null 2> " + err).c_str());
+  CHECK(WIFEXITED(raw));
+  CHECK(WEXITSTATUS(raw) == 2);
+  const std::string text = test::slurp(err);
+  CHECK(text.find(scene + ":2:29: error: image_map file ") != std::string::npos);
+  CHECK(text.find("16000 x 16000 texels") != std::string::npos);
+  CHECK(text.find("larger than the limit of 1024 MiB") != std::string::npos);
+  CHECK(text.find("--max-scene-size") != std::string::npos);
+  // The guard is the scene-size option's: 300 x 300 texels (about 2 MiB decoded) over a 1 MiB limit.
+  std::ofstream(folder() + "/large.png", std::ios::binary) << png_header_only(300, 300);
+  std::ofstream(folder() + "/large.pov") << "plane { z, 0 pigment { image_map { png \"large.png\" } } }";
+  LoadOptions small;
+  small.max_file_mib = 1;
+  CHECK_THROWS_WITH(load_scene(folder() + "/large.pov", small), Catch::Contains("larger than the limit of 1 MiB"));
+  std::ofstream(folder() + "/small.pov") << "plane { z, 0 pigment { image_map { png \"t.png\" } } }";
+  CHECK_NOTHROW(load_scene(folder() + "/small.pov", small));
 }

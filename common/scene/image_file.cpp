@@ -26,6 +26,11 @@ float srgb_to_linear(float c) {
 }
 }  // namespace
 
+bool image_file_size(const std::string& path, int* width, int* height) {
+  int channels = 0;
+  return stbi_info(path.c_str(), width, height, &channels) != 0;
+}
+
 std::shared_ptr<const ImageTexels> decode_image_file(const std::string& path, double gamma, std::string* error) {
   int w = 0, h = 0, channels = 0;
   unsigned char* data = stbi_load(path.c_str(), &w, &h, &channels, 4);

@@ -40,6 +40,9 @@ bool image_map_transparent(const ImageMap& m);
 // The texels' mean rgbft.
 Rgbft image_map_mean(const ImageMap& m);
 
+// The width and height in the header of the PNG or JPEG at path (nothing decoded); false when
+// there is none.
+bool image_file_size(const std::string& path, int* width, int* height);
 // PNG or JPEG decoded with stb_image, its 8-bit values v to (v / 255)^gamma, or sRGB-decoded
 // when gamma is 0; null with *error set when the file cannot be decoded.
 std::shared_ptr<const ImageTexels> decode_image_file(const std::string& path, double gamma, std::string* error);

@@ -4,6 +4,7 @@
 // .jpeg); each file is decoded once per scene and gamma, and shared.
 // Other image formats, palette entries (filter N F), bicubic interpolation (3) and map types 3, 5
 // and 7 are refused; interpolate 0 is an error, as in POV-Ray 3.7 (no interpolate: the nearest texel).
+#include <cmath>
 #include <filesystem>
 #include <set>
 
@@ -85,6 +86,17 @@ void Parser::parse_image_map(Pattern& pat) {
     const std::string key = fs::absolute(p, ec).lexically_normal().string() + " gamma " + std::to_string(gamma);
     auto& cached = images_[key];
     if (!cached) {
+      // The decoded texels (and stb_image's 8-bit copy) under the scene-size guard, read from the
+      // header before anything is allocated.
+      int w = 0, h = 0;
+      if (image_file_size(p.string(), &w, &h)) {
+        const double mib = double(w) * double(h) * double(sizeof(Rgbft) + 4) / double(1 << 20);
+        if (mib > double(options_.max_file_mib))
+          fail(file_pos, file_size_message("image_map file " + p.string() + " of " + std::to_string(w) + " x " +
+                                               std::to_string(h) + " texels, decoded to " +
+                                               std::to_string(static_cast<long long>(std::ceil(mib))) + " MiB,",
+                                           options_.max_file_mib));
+      }
       std::string error;
       cached = decode_image_file(p.string(), gamma, &error);
       if (!cached) fail(file_pos, error);

@@ -27,7 +27,7 @@ struct ParseOptions {
   std::vector<std::string> include_dirs;  // searched after the including file's directory
   bool povray_includes = true;  // then POV-Ray's installed include folder (povray-includes), if any
   std::uint64_t max_steps = kMaxSteps;  // the step budget
-  size_t max_file_mib = kDefaultMaxFileMiB;  // no scene or include file may be larger
+  size_t max_file_mib = kDefaultMaxFileMiB;  // no scene or include file, nor decoded image_map, may be larger
 };
 
 // "scene file is larger than the limit of 1024 MiB (--max-scene-size MIB lifts it)": the message
