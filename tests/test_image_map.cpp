@@ -1,6 +1,6 @@
 // image_map (common/scene/image_map.hpp): a 4x2 PNG written here with stb_image_write, read by the
 // scene loader and looked up through the albedo it gives (diffuse 1): at texel centres (the texel,
-// sRGB-decoded: closed form), between centres (bilinear and normalised-distance weights: closed
+// sRGB-decoded, or by the PNG's gAMA or sRGB chunk: closed forms), between centres (bilinear and normalised-distance weights: closed
 // forms), decoded with `gamma G`, repeated outside the unit square, clear outside it under `once` (layered over a solid),
 // the spherical and cylindrical maps at chosen angles; a missing file is FILE:LINE:COL, exit 2.
 #include <catch2/catch.hpp>
@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <numbers>
 #include <unistd.h>
 
@@ -245,4 +246,48 @@ TEST_CASE("an image_map whose header claims more texels than the size guard is F
   CHECK_THROWS_WITH(load_scene(folder() + "/large.pov", small), Catch::Contains("larger than the limit of 1 MiB"));
   std::ofstream(folder() + "/small.pov") << "plane { z, 0 pigment { image_map { png \"t.png\" } } }";
   CHECK_NOTHROW(load_scene(folder() + "/small.pov", small));
+}
+
+namespace {
+// t.png's bytes with `chunks` inserted after its IHDR (stb_image_write writes no gAMA or sRGB).
+void write_png_with(const std::string& name, const std::string& chunks) {
+  folder();
+  std::ifstream in(folder() + "/t.png", std::ios::binary);
+  const std::string png((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const size_t after_ihdr = 8 + 8 + 13 + 4;
+  REQUIRE(png.substr(12, 4) == "IHDR");
+  std::ofstream(folder() + "/" + name, std::ios::binary) << png.substr(0, after_ihdr) + chunks + png.substr(after_ihdr);
+}
+std::string gama_chunk(std::uint32_t gamma_x100000) { return png_chunk("gAMA", big_endian(gamma_x100000)); }
+std::string srgb_chunk() { return png_chunk("sRGB", std::string(1, '\0')); }
+// The red albedo of texel (i, j) of the PNG `name` under the image_map's MODS.
+double red_of(const std::string& name, const std::string& mods, int i, int j) {
+  const Scene s = scene_of("plane { z, 0 pigment { image_map { png \"" + name + "\" " + mods + " } } finish { diffuse 1 } }",
+                           name + ".pov");
+  return albedo_at(s.textures, s.materials.at(1).texture, Vec3(float(px(i + 0.5)), float(py(j + 0.5)), 0.0f)).r;
+}
+}  // namespace
+
+TEST_CASE("image_map reads a PNG's gAMA and sRGB chunks as POV-Ray 3.7 does and gamma G overrides them", "[unit]") {
+  write_png_with("linear.png", gama_chunk(100000));  // file gamma 1.0: the values are linear
+  write_png_with("g22.png", gama_chunk(45455));      // file gamma 1/2.2: decoded by the power 1/0.45455
+  write_png_with("both.png", gama_chunk(100000) + srgb_chunk());  // an sRGB chunk wins over gAMA
+  for (int j = 0; j < kH; ++j)
+    for (int i = 0; i < kW; ++i) {
+      INFO("texel " << i << "," << j);
+      const double v = kRed[j][i] / 255.0;
+      CHECK(red_of("linear.png", "", i, j) == Approx(v).margin(1e-6));
+      CHECK(red_of("g22.png", "", i, j) == Approx(std::pow(v, 1.0 / 0.45455)).margin(1e-6));
+      CHECK(red_of("both.png", "", i, j) == Approx(texel(i, j)).margin(1e-6));
+      CHECK(red_of("linear.png", "gamma srgb", i, j) == Approx(texel(i, j)).margin(1e-6));
+      CHECK(red_of("linear.png", "gamma 2.2", i, j) == Approx(std::pow(v, 2.2)).margin(1e-6));
+    }
+  CHECK(red_of("linear.png", "", 2, 0) == Approx(128.0 / 255.0).margin(1e-6));
+  // A file cut inside the chunk scan is the decoder's error, never a crash.
+  std::ifstream in(folder() + "/g22.png", std::ios::binary);
+  const std::string png((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  for (size_t cut : {size_t(10), size_t(35), size_t(41), size_t(47)}) {
+    std::ofstream(folder() + "/cut.png", std::ios::binary) << png.substr(0, cut);
+    CHECK_THROWS_WITH(red_of("cut.png", "", 0, 0), Catch::Contains("cannot decode"));
+  }
 }

@@ -15,8 +15,8 @@ namespace ris {
 
 using Rgbft = std::array<float, 5>;
 
-// The decoded image: row 0 is the image's top row; colours linear (8-bit values sRGB-decoded, as
-// POV-Ray 3.7 reads a PNG or JPEG under assumed_gamma 1, or by the image_map's `gamma G`),
+// The decoded image: row 0 is the image's top row; colours linear (8-bit values decoded as POV-Ray
+// 3.7 reads a PNG or JPEG under assumed_gamma 1, or by the image_map's `gamma G`),
 // transmit = 1 - alpha.
 struct ImageTexels {
   int width = 0, height = 0;
@@ -43,8 +43,12 @@ Rgbft image_map_mean(const ImageMap& m);
 // The width and height in the header of the PNG or JPEG at path (nothing decoded); false when
 // there is none.
 bool image_file_size(const std::string& path, int* width, int* height);
-// PNG or JPEG decoded with stb_image, its 8-bit values v to (v / 255)^gamma, or sRGB-decoded
-// when gamma is 0; null with *error set when the file cannot be decoded.
+// decode_image_file's gamma: a power G > 0 decodes v to (v / 255)^G; these two name curves.
+inline constexpr double kGammaSrgb = 0.0;     // IEC 61966-2-1's sRGB decoding
+inline constexpr double kGammaOfFile = -1.0;  // as POV-Ray 3.7 reads the file: a PNG's sRGB chunk,
+                                              // else its gAMA chunk, else (and for JPEG) sRGB
+// PNG or JPEG decoded with stb_image, its 8-bit values by gamma (above); null with *error set
+// when the file cannot be decoded.
 std::shared_ptr<const ImageTexels> decode_image_file(const std::string& path, double gamma, std::string* error);
 
 }  // namespace ris

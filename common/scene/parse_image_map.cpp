@@ -24,7 +24,7 @@ void Parser::parse_image_map(Pattern& pat) {
   pat.kind = Pattern::Kind::ImageMap;
   expect_punct("{", "after image_map");
   ImageMap m;
-  double gamma = 0.0;  // 0: sRGB, POV-Ray 3.7's default for PNG and JPEG
+  double gamma = kGammaOfFile;  // as the file says, POV-Ray 3.7's default
   if (peek().kind == Token::Kind::Ident && refused_formats().count(peek().text))
     fail(peek().pos, "image_map format '" + peek().text + "' is outside the ris subset (png, jpeg)");
   std::string format;  // "": named by the file
@@ -57,7 +57,7 @@ void Parser::parse_image_map(Pattern& pat) {
     } else if (w == "gamma") {
       if (peek().is_ident("srgb")) {
         take();
-        gamma = 0.0;
+        gamma = kGammaSrgb;
       } else {
         const SourcePos at = peek().pos;
         gamma = parse_float("gamma");
