@@ -291,3 +291,25 @@ TEST_CASE("image_map reads a PNG's gAMA and sRGB chunks as POV-Ray 3.7 does and 
     CHECK_THROWS_WITH(red_of("cut.png", "", 0, 0), Catch::Contains("cannot decode"));
   }
 }
+
+TEST_CASE("an image_map file is searched as an include file is: beside the file naming it and under the size guard", "[unit]") {
+  // Named in sub/inc.inc: found in sub/ although the scene's folder has no u.png.
+  fs::create_directories(folder() + "/sub");
+  fs::copy_file(folder() + "/t.png", folder() + "/sub/u.png", fs::copy_options::overwrite_existing);
+  std::ofstream(folder() + "/sub/inc.inc") << "plane { z, 0 pigment { image_map { png \"u.png\" } } finish { diffuse 1 } }";
+  const Scene s = scene_of("#include \"sub/inc.inc\"\n", "includes.pov");
+  CHECK(albedo_at(s.textures, s.materials.at(1).texture, Vec3(float(px(2.5)), float(py(0.5)), 0.0f)).r ==
+        Approx(texel(2, 0)).margin(1e-6));
+  CHECK_THROWS_WITH(scene_of("plane { z, 0 pigment { image_map { png \"u.png\" } } }"), Catch::Contains("not found"));
+  // A folder of the name is no file to read.
+  fs::create_directories(folder() + "/folder.png");
+  CHECK_THROWS_WITH(scene_of("plane { z, 0 pigment { image_map { png \"folder.png\" } } }"),
+                    Catch::Contains("folder.png is a directory"));
+  // A file over the size guard is refused before it is read.
+  std::ofstream(folder() + "/big.png", std::ios::binary) << std::string((1 << 20) + 1, 'x');
+  std::ofstream(folder() + "/big.pov") << "plane { z, 0 pigment { image_map { png \"big.png\" } } }";
+  LoadOptions small;
+  small.max_file_mib = 1;
+  CHECK_THROWS_WITH(load_scene(folder() + "/big.pov", small),
+                    Catch::Contains("image_map file") && Catch::Contains("larger than the limit of 1 MiB"));
+}

@@ -1,6 +1,6 @@
 // parse_image_map: image_map { [png|jpeg] "file" gamma G|srgb map_type 0|1|2 interpolate 2|4 once
-// filter all F transmit all T } (POV-Ray 3.4.6.1.5). The file is found as POV-Ray finds it: the
-// scene file's folder, then the include path (a name without extension also with .png, .jpg,
+// filter all F transmit all T } (POV-Ray 3.4.6.1.5). The file is found as #include's is
+// (Parser::find_input_file): the folder of the file that names it, then the include path (a name without extension also with .png, .jpg,
 // .jpeg); each file is decoded once per scene and gamma, and shared.
 // Other image formats, palette entries (filter N F), bicubic interpolation (3) and map types 3, 5
 // and 7 are refused; interpolate 0 is an error, as in POV-Ray 3.7 (no interpolate: the nearest texel).
@@ -75,37 +75,34 @@ void Parser::parse_image_map(Pattern& pat) {
     if (format != "jpeg") names.push_back(name + ".png");
     if (format != "png") names.push_back(name + ".jpg"), names.push_back(name + ".jpeg");
   }
-  std::vector<fs::path> dirs = {file_pos.file ? fs::path(file_pos.file->path).parent_path() : fs::path()};
-  for (const auto& dir : include_search_dirs(options_)) dirs.emplace_back(dir);
-  std::vector<fs::path> candidates;
-  for (const fs::path& dir : dirs)
-    for (const std::string& n : names) candidates.push_back(dir / n);
-  for (const auto& p : candidates) {
-    std::error_code ec;
-    if (!fs::is_regular_file(p, ec)) continue;
-    const std::string key = fs::absolute(p, ec).lexically_normal().string() + " gamma " + std::to_string(gamma);
-    auto& cached = images_[key];
-    if (!cached) {
-      // The decoded texels (and stb_image's 8-bit copy) under the scene-size guard, read from the
-      // header before anything is allocated.
-      int w = 0, h = 0;
-      if (image_file_size(p.string(), &w, &h)) {
-        const double mib = double(w) * double(h) * double(sizeof(Rgbft) + 4) / double(1 << 20);
-        if (mib > double(options_.max_file_mib))
-          fail(file_pos, file_size_message("image_map file " + p.string() + " of " + std::to_string(w) + " x " +
-                                               std::to_string(h) + " texels, decoded to " +
-                                               std::to_string(static_cast<long long>(std::ceil(mib))) + " MiB,",
-                                           options_.max_file_mib));
-      }
-      std::string error;
-      cached = decode_image_file(p.string(), gamma, &error);
-      if (!cached) fail(file_pos, error);
-    }
-    m.image = cached;
-    pat.image = std::make_shared<const ImageMap>(m);
-    return;
+  std::string not_a_file;
+  const fs::path p = find_input_file(names, file_pos, "image_map file", &not_a_file);
+  if (p.empty()) {
+    if (!not_a_file.empty()) fail(file_pos, "image_map file " + not_a_file + ", not a file to read");
+    fail(file_pos, "image_map file '" + name +
+                       "' not found (searched the folder of the file that names it, then the include path)");
   }
-  fail(file_pos, "image_map file '" + name + "' not found (searched the scene's folder and the include path)");
+  std::error_code ec;
+  const std::string key = fs::absolute(p, ec).lexically_normal().string() + " gamma " + std::to_string(gamma);
+  auto& cached = images_[key];
+  if (!cached) {
+    // The decoded texels (and stb_image's 8-bit copy) under the scene-size guard, read from the
+    // header before anything is allocated.
+    int w = 0, h = 0;
+    if (image_file_size(p.string(), &w, &h)) {
+      const double mib = double(w) * double(h) * double(sizeof(Rgbft) + 4) / double(1 << 20);
+      if (mib > double(options_.max_file_mib))
+        fail(file_pos, file_size_message("image_map file " + p.string() + " of " + std::to_string(w) + " x " +
+                                             std::to_string(h) + " texels, decoded to " +
+                                             std::to_string(static_cast<long long>(std::ceil(mib))) + " MiB,",
+                                         options_.max_file_mib));
+    }
+    std::string error;
+    cached = decode_image_file(p.string(), gamma, &error);
+    if (!cached) fail(file_pos, error);
+  }
+  m.image = cached;
+  pat.image = std::make_shared<const ImageMap>(m);
 }
 
 }  // namespace ris::sdl

@@ -366,6 +366,30 @@ Symbol Parser::parse_declare_rhs() {
   return s;
 }
 
+std::filesystem::path Parser::find_input_file(const std::vector<std::string>& names, const SourcePos& pos,
+                                              const std::string& what, std::string* not_a_file) {
+  namespace fs = std::filesystem;
+  std::vector<fs::path> dirs = {pos.file ? fs::path(pos.file->path).parent_path() : fs::path()};
+  for (const auto& dir : include_search_dirs(options_)) dirs.emplace_back(dir);
+  for (const fs::path& dir : dirs)
+    for (const std::string& name : names) {
+      const fs::path p = dir / name;
+      std::error_code ec;
+      const fs::file_status st = fs::status(p, ec);
+      if (!fs::exists(st)) continue;
+      // Never opened: a device such as /dev/zero has no end, a FIFO blocks.
+      if (!fs::is_regular_file(st)) {
+        if (not_a_file->empty())
+          *not_a_file = p.string() + (fs::is_directory(st) ? " is a directory" : " is " + file_kind(st));
+        continue;
+      }
+      if (fs::file_size(p, ec) > (options_.max_file_mib << 20))
+        fail(pos, file_size_message(what + " " + p.string(), options_.max_file_mib));
+      return p;
+    }
+  return {};
+}
+
 void Parser::include_file(const std::string& name, const SourcePos& pos) {
   namespace fs = std::filesystem;
   if (name == "ris.inc") {
@@ -378,23 +402,8 @@ void Parser::include_file(const std::string& name, const SourcePos& pos) {
   for (const Frame& f : frames_) includes += f.kind == Frame::Kind::File;
   if (includes > kMaxIncludeDepth)
     fail(pos, "#include nested deeper than " + std::to_string(kMaxIncludeDepth) + " files");
-  std::vector<fs::path> candidates;
-  fs::path here = pos.file ? fs::path(pos.file->path).parent_path() : fs::path();
-  candidates.push_back(here / name);
-  for (const auto& dir : include_search_dirs(options_)) candidates.push_back(fs::path(dir) / name);
-  std::string not_a_file;  // the first candidate that exists but is no file to read, and what it is
-  for (const auto& p : candidates) {
-    std::error_code ec;
-    const fs::file_status st = fs::status(p, ec);
-    if (!fs::exists(st)) continue;
-    // Never opened: a device such as /dev/zero has no end, a FIFO blocks.
-    if (!fs::is_regular_file(st)) {
-      if (not_a_file.empty())
-        not_a_file = p.string() + (fs::is_directory(st) ? " is a directory" : " is " + file_kind(st));
-      continue;
-    }
-    if (fs::file_size(p, ec) > (options_.max_file_mib << 20))
-      fail(pos, file_size_message("include file " + p.string(), options_.max_file_mib));
+  std::string not_a_file;
+  if (const fs::path p = find_input_file({name}, pos, "include file", &not_a_file); !p.empty()) {
     auto file = std::make_shared<SourceFile>();
     if (!read_whole_file(p.string(), &file->text)) fail(pos, "cannot read include file " + p.string());
     file->path = p.lexically_normal().string();

@@ -6,6 +6,7 @@
 #pragma once
 
 #include <deque>
+#include <filesystem>
 #include <functional>
 #include <limits>
 #include <memory>
@@ -319,6 +320,12 @@ class Parser {
   void parse_declare(const Token& d);
   Symbol parse_declare_rhs();
   void include_file(const std::string& name, const SourcePos& pos);
+  // An input file found as POV-Ray finds one: each of names in the folder of the file that names
+  // it (pos's), then in each include_search_dirs folder. The first regular file, failing at pos
+  // when it is over the size guard (`what`, "include file", names it); else empty, *not_a_file set
+  // to the first that exists but is no file ("P is a directory") if it is still empty.
+  std::filesystem::path find_input_file(const std::vector<std::string>& names, const SourcePos& pos,
+                                        const std::string& what, std::string* not_a_file);
   void parse_global_settings();
   void parse_environment(const Token& kw);  // background, sky_sphere, fog (skipped)
   Sky parse_sky_body(const Token& kw);
