@@ -19,6 +19,7 @@ option(RIS_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
 option(RIS_TESTS "Build the tests" ON)
 option(RIS_BENCH "Build the benchmarks" ON)
 option(RIS_SIMD "The SSE and AVX kernels (OFF: their scalar references everywhere; ./ris test-scalar)" ON)
+option(RIS_NATIVE "Compile for the building machine's processor (-march=native -ffp-contract=off)" OFF)
 
 add_compile_options(-Wall -Wextra)
 if(RIS_WERROR)
@@ -34,6 +35,14 @@ if(CMAKE_BUILD_TYPE STREQUAL "Release")
 endif()
 if(NOT RIS_SIMD)
   add_compile_definitions(RIS_NO_SIMD=1)
+endif()
+if(RIS_NATIVE)
+  # Every instruction the building processor has (AVX2, FMA, AVX-512 where present) for the
+  # compiler's own code, as SmallVCM is built; the binary then runs only on processors like it.
+  # -ffp-contract=off: no a * b + c is contracted into one fused multiply-add, the one way -march
+  # could change a float result without -ffast-math, so the images stay the same bytes as the
+  # portable build's (the hand-written kernels choose SSE or AVX at run time either way).
+  add_compile_options(-march=native -ffp-contract=off)
 endif()
 if(RIS_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
