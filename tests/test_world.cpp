@@ -52,6 +52,8 @@ bool shape_hit(const Scene& s, ShapeRef ref, const Ray& ray, Hit* hit) {
       return placed(s.tori[ref.index].geom, s.tori[ref.index]);
     case ShapeRef::Kind::Quartic:
       return placed(s.quartics[ref.index].geom, s.quartics[ref.index]);
+    case ShapeRef::Kind::Prism:
+      return placed(s.prisms[ref.index].geom, s.prisms[ref.index]);
     case ShapeRef::Kind::Plane:
       break;
   }

@@ -19,6 +19,7 @@ const char* kind_name(ShapeRef::Kind k) {
     case ShapeRef::Kind::Plane: return "plane";
     case ShapeRef::Kind::Torus: return "torus";
     case ShapeRef::Kind::Quartic: return "quartic";
+    case ShapeRef::Kind::Prism: return "prism";
   }
   return "shape";
 }
@@ -40,6 +41,7 @@ const ShapeBase& base_of(const Scene& scene, const ShapeRef& ref) {
     case ShapeRef::Kind::Plane: return scene.planes.at(i);
     case ShapeRef::Kind::Torus: return scene.tori.at(i);
     case ShapeRef::Kind::Quartic: return scene.quartics.at(i);
+    case ShapeRef::Kind::Prism: return scene.prisms.at(i);
   }
   throw std::invalid_argument("unknown emitter kind");
 }
@@ -198,6 +200,7 @@ Lights::Lights(const Scene& scene, LightSamplingMode mode, LightSelection select
       case ShapeRef::Kind::Cone: unsupported(ref, "a cone or cylinder does not emit");
       case ShapeRef::Kind::Torus: unsupported(ref, "a torus does not emit");
       case ShapeRef::Kind::Quartic: unsupported(ref, "a quartic does not emit");
+      case ShapeRef::Kind::Prism: unsupported(ref, "a prism does not emit");
       case ShapeRef::Kind::Plane: break;
     }
     size_t before = lights_.size();

@@ -163,6 +163,23 @@ void Flattener::shape(const Node& n, const Chain& chain, int material, bool no_s
       s_.tori.push_back(t);
       return;
     }
+    case Node::Kind::Prism: {
+      if (s_.materials[material].is_emitter())
+        throw SceneError(n.pos, "an emitting prism is outside the ris subset (no light sampling for it)");
+      DMat4 m;
+      ScenePrism p;
+      static_cast<ShapeBase&>(p) = base;
+      p.geom = *n.prism;
+      p.geom.open = n.open;
+      if (moves(chain, identity, m))
+        p.motion = chain_motion(chain);
+      else
+        p.set_xform(xform_of(m));
+      const Aabb b = p.geom.bounds();
+      record(m, DVec3(b.lo), DVec3(b.hi));
+      s_.prisms.push_back(p);
+      return;
+    }
     case Node::Kind::Quartic: {
       if (s_.materials[material].is_emitter())
         throw SceneError(n.pos, "an emitting " + n.keyword + " is outside the ris subset (no light sampling for it)");

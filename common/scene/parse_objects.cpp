@@ -33,7 +33,6 @@ const char* unsupported_object(const std::string& w) {
       {"blob", "blobs are outside the ris subset"},
       {"height_field", "height fields are outside the ris subset"},
       {"lathe", "lathe is outside the ris subset"},
-      {"prism", "prism is outside the ris subset"},
       {"sor", "sor is outside the ris subset"},
       {"sphere_sweep", "sphere_sweep is outside the ris subset"},
       {"cubic", "cubic is outside the ris subset"},
@@ -180,7 +179,7 @@ bool Parser::parse_modifier(Node& n) {
   if (w == "inverse") {
     take();
     n.inverse = !n.inverse;
-  } else if (w == "open" && n.kind == Node::Kind::Cone) {
+  } else if (w == "open" && (n.kind == Node::Kind::Cone || n.kind == Node::Kind::Prism)) {
     take();
     n.open = true;
   } else if (w == "texture") {
@@ -456,6 +455,8 @@ NodePtr Parser::parse_object() {
     parse_torus_body(*n);
   } else if (w == "quartic" || w == "quadric") {
     parse_quartic_body(*n, w);
+  } else if (w == "prism") {
+    parse_prism_body(*n);
   } else if (w == "superellipsoid") {
     parse_superellipsoid_body(*n);
   } else if (w == "triangle" || w == "smooth_triangle") {

@@ -113,6 +113,7 @@ Effects analyse_effects(const Scene& s) {
   any_motion(s.cones);
   any_motion(s.tori);
   any_motion(s.quartics);
+  any_motion(s.prisms);
   any_motion(s.polygons);
   any_motion(s.planes);
   e.environment = max_component(s.environment) > 0.0f;
@@ -133,6 +134,7 @@ Effects analyse_effects(const Scene& s) {
   scan_materials(s, s.cones, e);
   scan_materials(s, s.tori, e);
   scan_materials(s, s.quartics, e);
+  scan_materials(s, s.prisms, e);
   scan_materials(s, s.polygons, e);
   scan_materials(s, s.planes, e);
   return e;

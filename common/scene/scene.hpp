@@ -104,6 +104,10 @@ struct SceneTorus : ShapeBase {
 struct SceneQuartic : ShapeBase {
   Quartic geom;
 };
+// POV-Ray prism (common/shapes/prism.hpp), in its own space, never an emitter.
+struct ScenePrism : ShapeBase {
+  Prism geom;
+};
 // POV-Ray polygon: loops in one plane, filled by the even-odd rule (geom), and the loops as parsed.
 struct ScenePolygon : ShapeBase {
   Polygon geom;
@@ -169,7 +173,7 @@ struct ScenePointLight {
 
 // Which kind of shape, and which one: how a list of emitters points into the shape lists.
 struct ShapeRef {
-  enum class Kind { Sphere, Triangle, Box, Disc, Polygon, Cone, Torus, Quartic, Plane };  // Plane last (Lights)
+  enum class Kind { Sphere, Triangle, Box, Disc, Polygon, Cone, Torus, Quartic, Prism, Plane };  // Plane last (Lights)
   Kind kind = Kind::Sphere;
   int index = 0;
 };
@@ -202,6 +206,7 @@ struct Scene {
   std::vector<SceneCone> cones;
   std::vector<SceneTorus> tori;
   std::vector<SceneQuartic> quartics;
+  std::vector<ScenePrism> prisms;
   std::vector<ScenePlane> planes;
   // Object to world at shutter time t in [0, 1], re-evaluating the SDL expressions with clock = t
   // (ris::Motion of common/shapes/primitive.hpp). It may throw SceneError if an expression fails

@@ -17,6 +17,10 @@
 #include "common/scene/image_map.hpp"
 #include "common/scene/patterns/scalar_pattern.hpp"
 
+namespace ris {
+struct Prism;  // common/shapes/prism.hpp
+}  // namespace ris
+
 namespace ris::sdl {
 
 using Color5 = std::array<double, 5>;  // r, g, b, filter, transmit
@@ -128,7 +132,7 @@ using NodePtr = std::shared_ptr<const Node>;
 
 struct Node {
   enum class Kind {
-    Sphere, Box, Plane, Disc, Triangle, SmoothTriangle, Polygon, Mesh, Cone, Torus, Quartic,  // shapes (Cone: cone, cylinder)
+    Sphere, Box, Plane, Disc, Triangle, SmoothTriangle, Polygon, Mesh, Cone, Torus, Quartic, Prism,  // shapes (Cone: cone, cylinder)
     Union, Reference, Light,                                             // structure
     Intersection, Difference, Merge,                                     // CSG (common/shapes/csg.hpp)
     RectLight, SphereLight, PointLight,                                  // ris.inc, native
@@ -142,10 +146,11 @@ struct Node {
   std::vector<DVec3> points;   // box corners; plane normal; disc centre, normal; triangle/polygon points;
                                // RectLight centre, edge1, edge2; SphereLight centre; PointLight position
   std::vector<double> coefficients;  // quartic, quadric: the 35 in POV-Ray's order
+  std::shared_ptr<const Prism> prism;  // prism: its curve, heights and sweep (parse_prism.cpp)
   std::vector<DVec3> normals;  // smooth_triangle normals; mesh normals
   double a = 0.0, b = 0.0;     // plane offset; disc radius, hole radius; SphereLight radius;
                                // cone base and cap radius (points: base, cap); torus major, minor radius
-  bool open = false;           // cone, cylinder: without end discs
+  bool open = false;           // cone, cylinder: without end discs; prism: without caps
   Color5 color{};              // ris.inc light radiance / intensity
   std::vector<MeshFace> faces;
   std::vector<Texture> mesh_textures;

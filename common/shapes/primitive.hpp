@@ -22,6 +22,7 @@
 #include "common/shapes/hit.hpp"
 #include "common/shapes/plane.hpp"
 #include "common/shapes/polygon.hpp"
+#include "common/shapes/prism.hpp"
 #include "common/shapes/sphere.hpp"
 #include "common/shapes/quartic.hpp"
 #include "common/shapes/torus.hpp"
@@ -33,7 +34,7 @@
 
 namespace ris {
 
-using Shape = std::variant<Sphere, Disc, Box, Polygon, Triangle, Cone, Plane, Torus, Quartic>;
+using Shape = std::variant<Sphere, Disc, Box, Polygon, Triangle, Cone, Plane, Torus, Quartic, Prism>;
 // Object to world at a time in the shutter interval [0, 1] (supplied by the scene).
 using Motion = std::function<Mat4(float time)>;
 

@@ -1,0 +1,381 @@
+#include "common/shapes/prism.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include "common/shapes/offset.hpp"
+#include "common/shapes/poly_roots.hpp"
+
+namespace ris {
+namespace {
+
+using DVec2 = glm::dvec2;
+
+// POV-Ray's EPSILON: two points this close in both coordinates are the same point when the
+// parser decides where a loop closes (docs/povray-shapes.md § 1).
+constexpr double kSamePoint = 1e-10;
+
+bool same_point(const DVec2& a, const DVec2& b) {
+  return std::abs(a.x - b.x) < kSamePoint && std::abs(a.y - b.y) < kSamePoint;
+}
+
+// The polynomial of one coordinate (0: x, 1: z) of a segment, ascending.
+void coordinate(const CurveSegment& s, int axis, double out[4]) {
+  for (int k = 0; k < 4; ++k) out[k] = s.c[k][axis];
+}
+
+// The segment's bounding rectangle: its ends and the extremes where a coordinate's derivative
+// vanishes inside (0, 1).
+void segment_bounds(const CurveSegment& s, DVec2& lo, DVec2& hi) {
+  lo = glm::min(s.start, s.end);
+  hi = glm::max(s.start, s.end);
+  for (int axis = 0; axis < 2; ++axis) {
+    const double d[3] = {s.c[1][axis], 2.0 * s.c[2][axis], 3.0 * s.c[3][axis]};
+    double w[kMaxPolyDegree];
+    const int n = poly_roots(d, 2, 0.0, 1.0, w);
+    for (int i = 0; i < n; ++i) {
+      const double v = s.at(w[i])[axis];
+      lo[axis] = std::min(lo[axis], v);
+      hi[axis] = std::max(hi[axis], v);
+    }
+  }
+}
+
+// Crossings of the ray from q along +x with segments [begin, end): the segment is cut where its
+// z is extreme, and a piece crosses q's line when "z < q.z" differs at its two ends (the ends of
+// a segment taken from the points themselves, so two segments agree at the point they share and
+// a touching curve counts twice or not at all).
+int crossings(const std::vector<CurveSegment>& segs, size_t begin, size_t end, const DVec2& q) {
+  int count = 0;
+  for (size_t k = begin; k < end; ++k) {
+    const CurveSegment& s = segs[k];
+    const double zlo = std::min(s.start.y, s.end.y), zhi = std::max(s.start.y, s.end.y);
+    double cz[4];
+    coordinate(s, 1, cz);
+    const double dz[3] = {cz[1], 2.0 * cz[2], 3.0 * cz[3]};
+    double ends[kMaxPolyDegree + 2], crit[kMaxPolyDegree];
+    const int n_crit = poly_roots(dz, 2, 0.0, 1.0, crit);
+    int n = 0;
+    ends[n++] = 0.0;
+    for (int i = 0; i < n_crit; ++i)
+      if (crit[i] > ends[n - 1] && crit[i] < 1.0) ends[n++] = crit[i];
+    ends[n++] = 1.0;
+    if (n == 2 && (q.y < zlo || q.y > zhi)) continue;  // monotone in z and q's line misses it
+    auto z_at = [&](int i) { return i == 0 ? s.start.y : i == n - 1 ? s.end.y : s.at(ends[i]).y; };
+    for (int i = 0; i + 1 < n; ++i) {
+      if ((z_at(i) < q.y) == (z_at(i + 1) < q.y)) continue;
+      double shifted[4] = {cz[0] - q.y, cz[1], cz[2], cz[3]};
+      double w[kMaxPolyDegree];
+      const int r = poly_roots(shifted, 3, ends[i], ends[i + 1], w);
+      const double wc = r > 0 ? w[0] : (std::abs(z_at(i) - q.y) < std::abs(z_at(i + 1) - q.y) ? ends[i]
+                                                                                             : ends[i + 1]);
+      const double x = wc == 0.0 ? s.start.x : wc == 1.0 ? s.end.x : s.at(wc).x;
+      if (x >= q.x) ++count;
+    }
+  }
+  return count;
+}
+
+// Twice the signed area of segments [begin, end) (Green: the integral of x z' - z x' dw; the
+// integrand has degree 5, so 3-point Gauss-Legendre is exact).
+double twice_area(const std::vector<CurveSegment>& segs, size_t begin, size_t end) {
+  const double g = std::sqrt(0.6);
+  const double nodes[3] = {0.5 - 0.5 * g, 0.5, 0.5 + 0.5 * g}, weights[3] = {5.0 / 18, 8.0 / 18, 5.0 / 18};
+  double a = 0.0;
+  for (size_t k = begin; k < end; ++k)
+    for (int i = 0; i < 3; ++i) {
+      const DVec2 f = segs[k].at(nodes[i]), t = segs[k].tangent(nodes[i]);
+      a += weights[i] * (f.x * t.y - f.y * t.x);
+    }
+  return a;
+}
+
+CurveSegment segment(SplineKind kind, const std::vector<DVec2>& p, size_t i) {
+  CurveSegment s;
+  switch (kind) {
+    case SplineKind::Linear:
+      s.c[0] = p[i], s.c[1] = p[i + 1] - p[i], s.c[2] = s.c[3] = DVec2(0.0);
+      s.start = p[i], s.end = p[i + 1];
+      break;
+    case SplineKind::Quadratic:
+      s.c[0] = p[i + 1], s.c[1] = -0.5 * p[i] + 0.5 * p[i + 2];
+      s.c[2] = 0.5 * p[i] - p[i + 1] + 0.5 * p[i + 2], s.c[3] = DVec2(0.0);
+      s.start = p[i + 1], s.end = p[i + 2];
+      break;
+    case SplineKind::Cubic:  // Catmull-Rom through p[i+1], p[i+2]
+      s.c[0] = p[i + 1], s.c[1] = -0.5 * p[i] + 0.5 * p[i + 2];
+      s.c[2] = p[i] - 2.5 * p[i + 1] + 2.0 * p[i + 2] - 0.5 * p[i + 3];
+      s.c[3] = -0.5 * p[i] + 1.5 * p[i + 1] - 1.5 * p[i + 2] + 0.5 * p[i + 3];
+      s.start = p[i + 1], s.end = p[i + 2];
+      break;
+    case SplineKind::Bezier:  // Bernstein
+      s.c[0] = p[i], s.c[1] = 3.0 * (p[i + 1] - p[i]);
+      s.c[2] = 3.0 * p[i + 2] - 6.0 * p[i + 1] + 3.0 * p[i];
+      s.c[3] = p[i + 3] - 3.0 * p[i + 2] + 3.0 * p[i + 1] - p[i];
+      s.start = p[i], s.end = p[i + 3];
+      break;
+  }
+  return s;
+}
+
+// Whether POV-Ray's parser finds the points closed (Parse_Prism): for linear, quadratic and
+// cubic splines the scan for each loop's first point again ends on a closing point; for Bezier
+// every run of segments joined end to start ends where it began. `first` is the open loop's
+// first point (a linear prism is closed with it).
+bool parser_closed(SplineKind kind, const std::vector<DVec2>& p, DVec2& first) {
+  const size_t n = p.size();
+  if (kind == SplineKind::Bezier) {
+    size_t loop_start = 0;
+    for (size_t i = 4; i < n; i += 4)
+      if (!same_point(p[i], p[i - 1])) {
+        if (!same_point(p[i - 1], p[loop_start])) return false;
+        loop_start = i;
+      }
+    return same_point(p[n - 1], p[loop_start]);
+  }
+  const size_t skip = kind == SplineKind::Linear ? 1 : kind == SplineKind::Quadratic ? 2 : 3;
+  size_t i = kind == SplineKind::Linear ? 1 : 2;
+  first = p[kind == SplineKind::Linear ? 0 : 1];
+  bool closed = false;
+  for (; i < n; ++i) {
+    closed = false;
+    if (same_point(first, p[i])) {
+      i += skip;
+      if (i < n) first = p[i];
+      closed = true;
+    }
+  }
+  return closed;
+}
+
+}  // namespace
+
+PrismCurve prism_curve(SplineKind kind, const std::vector<DVec2>& points) {
+  std::vector<DVec2> p = points;
+  const size_t minimum = kind == SplineKind::Linear ? 3 : kind == SplineKind::Quadratic ? 5 : 6;
+  if (kind == SplineKind::Bezier) {
+    if (p.empty() || p.size() % 4 != 0)
+      throw std::invalid_argument("a prism with Bezier splines must have four points per segment");
+  } else if (p.size() < minimum) {
+    throw std::invalid_argument(std::string("a prism with ") +
+                                (kind == SplineKind::Linear      ? "linear splines must have at least three"
+                                 : kind == SplineKind::Quadratic ? "quadratic splines must have at least five"
+                                                                 : "cubic splines must have at least six") +
+                                " points");
+  }
+  PrismCurve curve;
+  DVec2 first(0.0);
+  if (!parser_closed(kind, p, first)) {
+    if (kind != SplineKind::Linear)
+      throw std::invalid_argument(
+          "the prism's points do not close (POV-Ray ignores such a prism, with a warning)");
+    p.push_back(first);  // POV-Ray: "Linear prism not closed. Closing it."
+    curve.closing_point_added = true;
+  }
+  // Compute_Prism: one segment per step, a new loop where the last one closed.
+  const size_t n = p.size();
+  const size_t needs = kind == SplineKind::Linear ? 1 : kind == SplineKind::Quadratic ? 2 : 3;
+  std::vector<size_t> loop_begin{0};
+  first = kind == SplineKind::Linear ? p[0] : p[1];
+  for (size_t i = 0; i + 1 < n; ++i) {
+    if (i + needs >= n)
+      throw std::invalid_argument("too few points in the prism: a loop is not closed or control points are missing");
+    curve.segments.push_back(segment(kind, p, i));
+    bool closes = false;
+    switch (kind) {
+      case SplineKind::Linear:
+        if ((closes = same_point(p[i + 1], first))) {
+          ++i;
+          if (i + 1 < n) first = p[i + 1];
+        }
+        break;
+      case SplineKind::Quadratic:
+      case SplineKind::Cubic:
+        if ((closes = same_point(p[i + 2], first))) {
+          i += kind == SplineKind::Quadratic ? 2 : 3;
+          if (i + 2 < n) first = p[i + 2];
+        }
+        break;
+      case SplineKind::Bezier:
+        closes = i + 4 >= n || !same_point(p[i + 4], p[i + 3]);
+        i += 3;
+        break;
+    }
+    if (closes) loop_begin.push_back(curve.segments.size());
+  }
+  if (loop_begin.back() != curve.segments.size()) loop_begin.push_back(curve.segments.size());
+  // Each loop closes where it began (to POV-Ray's EPSILON): its joints are made exact, so the
+  // crossing count sees one point where two segments meet.
+  std::vector<CurveSegment>& segs = curve.segments;
+  for (size_t l = 0; l + 1 < loop_begin.size(); ++l) {
+    const size_t b = loop_begin[l], e = loop_begin[l + 1];
+    for (size_t k = b; k + 1 < e; ++k)
+      if (same_point(segs[k].end, segs[k + 1].start)) segs[k + 1].start = segs[k].end;
+    if (!same_point(segs[e - 1].end, segs[b].start))
+      throw std::invalid_argument("the prism's points do not close (POV-Ray ignores such a prism, with a warning)");
+    segs[e - 1].end = segs[b].start;
+  }
+  // Outward: a counter-clockwise loop (in x, z) has its inside on the left of the tangent, so
+  // (f'_z, -f'_x) points out; a loop held by an odd number of others bounds a hole.
+  for (size_t l = 0; l + 1 < loop_begin.size(); ++l) {
+    const size_t b = loop_begin[l], e = loop_begin[l + 1];
+    const DVec2 q = segs[b].at(0.5);
+    const int held = crossings(segs, 0, b, q) + crossings(segs, e, segs.size(), q);
+    const double sign = (twice_area(segs, b, e) >= 0.0 ? 1.0 : -1.0) * (held % 2 ? -1.0 : 1.0);
+    for (size_t k = b; k < e; ++k) segs[k].outward = sign;
+  }
+  curve.lo = DVec2(std::numeric_limits<double>::infinity());
+  curve.hi = -curve.lo;
+  for (CurveSegment& s : segs) {
+    segment_bounds(s, s.lo, s.hi);
+    curve.lo = glm::min(curve.lo, s.lo);
+    curve.hi = glm::max(curve.hi, s.hi);
+  }
+  return curve;
+}
+
+bool PrismCurve::inside(const DVec2& q) const {
+  if (!(q.x >= lo.x && q.x <= hi.x && q.y >= lo.y && q.y <= hi.y)) return false;
+  return crossings(segments, 0, segments.size(), q) % 2 == 1;
+}
+
+Aabb Prism::bounds() const {
+  DVec3 lo(curve->lo.x, height1, curve->lo.y), hi(curve->hi.x, height2, curve->hi.y);
+  if (conic) {  // x = y u over y in [height1, height2]: the extremes are at the ends
+    const double xs[4] = {curve->lo.x * height1, curve->lo.x * height2, curve->hi.x * height1, curve->hi.x * height2};
+    const double zs[4] = {curve->lo.y * height1, curve->lo.y * height2, curve->hi.y * height1, curve->hi.y * height2};
+    lo.x = *std::min_element(xs, xs + 4), hi.x = *std::max_element(xs, xs + 4);
+    lo.z = *std::min_element(zs, zs + 4), hi.z = *std::max_element(zs, zs + 4);
+  }
+  const Vec3 l(lo), h(hi);
+  const Vec3 pad = gamma_bound(4) * glm::max(glm::abs(l), glm::abs(h));
+  return {l - pad, h + pad};
+}
+
+bool Prism::inside(const DVec3& p) const {
+  if (!(p.y >= height1 && p.y <= height2)) return false;
+  if (!conic) return curve->inside(DVec2(p.x, p.z));
+  if (p.y == 0.0) return false;
+  return curve->inside(DVec2(p.x / p.y, p.z / p.y));
+}
+
+bool Prism::intersect(const Ray& ray, float tmax, Hit& hit) const {
+  const DVec3 dir(ray.dir);
+  const double len = glm::length(dir);
+  if (!(len > 0.0)) return false;
+  const DVec3 d = dir / len;  // unit: t = s / len
+  DVec3 o(ray.origin);
+  // The bounding box first: the origin moves to where the ray enters it, so a far origin does not
+  // cost the polynomials' digits.
+  const Aabb box = bounds();
+  double s_in = 0.0, s_out = std::numeric_limits<double>::infinity();
+  for (int a = 0; a < 3; ++a) {
+    const double inv = 1.0 / d[a];
+    double s0 = (double(box.lo[a]) - o[a]) * inv, s1 = (double(box.hi[a]) - o[a]) * inv;
+    if (s0 > s1) std::swap(s0, s1);
+    if (std::isnan(s0) || std::isnan(s1)) {  // parallel to the slab: inside it or not
+      if (o[a] < box.lo[a] || o[a] > box.hi[a]) return false;
+      continue;
+    }
+    s_in = std::max(s_in, s0);
+    s_out = std::min(s_out, s1);
+  }
+  if (!(s_in <= s_out)) return false;
+  const double shift = s_in;
+  o += shift * d;
+  const double s_max = std::min(s_out - shift, double(tmax) * len - shift) * (1.0 + 1e-9);
+
+  double best = std::numeric_limits<double>::infinity();
+  DVec3 best_p(0.0), best_n(0.0), best_err(0.0);
+  auto consider = [&](double s, const DVec3& p, const DVec3& n, const DVec3& err) {
+    const float tf = static_cast<float>((shift + s) / len);
+    if (!(tf > 0.0f) || !(tf < tmax) || !(s < best)) return;
+    best = s, best_p = p, best_n = n, best_err = err;
+  };
+  constexpr double eps = std::numeric_limits<double>::epsilon();
+
+  // The caps: the planes y = height, the cross-section's inside test.
+  if (!open && d.y != 0.0) {
+    for (const double h : {height1, height2}) {
+      if (conic && h == 0.0) continue;
+      const double s = (h - o.y) / d.y;
+      const DVec3 p(o.x + s * d.x, h, o.z + s * d.z);
+      const DVec2 q = conic ? DVec2(p.x / h, p.z / h) : DVec2(p.x, p.z);
+      if (!curve->inside(q)) continue;
+      const DVec3 err = 4.0 * eps * (glm::abs(o) + std::abs(s) * glm::abs(d));
+      consider(s, p, DVec3(0.0, h == height2 ? 1.0 : -1.0, 0.0), DVec3(err.x, 0.0, err.z));
+    }
+  }
+
+  // The sides: per segment, the polynomial in w whose roots are where the ray meets it.
+  const double k1 = o.z * d.y - o.y * d.z, k2 = o.y * d.x - o.x * d.y, k3 = o.x * d.z - o.z * d.x;
+  const double e1 = std::abs(o.z * d.y) + std::abs(o.y * d.z), e2 = std::abs(o.y * d.x) + std::abs(o.x * d.y),
+               e3 = std::abs(o.x * d.z) + std::abs(o.z * d.x);
+  const double dxz2 = d.x * d.x + d.z * d.z;
+  if (conic || dxz2 > 0.0) {
+    for (const CurveSegment& seg : curve->segments) {
+      double c[4], c_error[4];
+      for (int k = 0; k < 4; ++k) {
+        const DVec2& a = seg.c[k];
+        if (!conic) {  // d_z (f_x - o_x) - d_x (f_z - o_z)
+          c[k] = d.z * a.x - d.x * a.y;
+          c_error[k] = std::abs(d.z * a.x) + std::abs(d.x * a.y);
+        } else {  // f_x k1 + f_z k2 + k3
+          c[k] = a.x * k1 + a.y * k2;
+          c_error[k] = std::abs(a.x) * e1 + std::abs(a.y) * e2 + std::abs(a.x * k1) + std::abs(a.y * k2);
+        }
+      }
+      if (!conic) {
+        c[0] -= d.z * o.x - d.x * o.z;
+        c_error[0] += std::abs(d.z * o.x) + std::abs(d.x * o.z);
+      } else {
+        c[0] += k3;
+        c_error[0] += e3 + std::abs(k3);
+      }
+      for (double& e : c_error) e *= 8.0 * eps;
+      double w[kMaxPolyDegree];
+      const int n = poly_roots(c, 3, 0.0, 1.0, w, c_error);
+      for (int r = 0; r < n; ++r) {
+        const DVec2 f = seg.at(w[r]), t = seg.tangent(w[r]);
+        DVec2 side(t.y, -t.x);
+        if (!(glm::dot(side, side) > 0.0)) side = DVec2(seg.end.y - seg.start.y, seg.start.x - seg.end.x);
+        side *= seg.outward;
+        // |f| bounds the rounding of f's evaluation (Horner over the coefficients).
+        DVec2 fe(0.0);
+        for (int k = 0; k < 4; ++k) fe += glm::abs(seg.c[k]);
+        fe *= 8.0 * eps;
+        if (!conic) {
+          const double s = ((f.x - o.x) * d.x + (f.y - o.z) * d.z) / dxz2;
+          const double y = o.y + s * d.y;
+          if (!(y >= height1 && y <= height2) || !(s <= s_max)) continue;
+          consider(s, DVec3(f.x, y, f.y), DVec3(side.x, 0.0, side.y),
+                   DVec3(fe.x, 4.0 * eps * (std::abs(o.y) + std::abs(s * d.y)), fe.y));
+        } else {
+          // o + s d = y (f_x, 1, f_z): s from the better conditioned of the x and z equations.
+          const double hx = d.x - f.x * d.y, hz = d.z - f.y * d.y;
+          const double s = std::abs(hx) >= std::abs(hz) ? (f.x * o.y - o.x) / hx : (f.y * o.y - o.z) / hz;
+          if (!std::isfinite(s)) continue;
+          const double y = o.y + s * d.y;
+          if (!(y >= height1 && y <= height2) || !(s <= s_max) || y == 0.0) continue;
+          const DVec3 p(y * f.x, y, y * f.y);
+          // The surface's normal: (f'_z, f'_x f_z - f_x f'_z, -f'_x), outward as the section's.
+          const DVec3 nrm = (y > 0.0 ? 1.0 : -1.0) * seg.outward * DVec3(t.y, t.x * f.y - f.x * t.y, -t.x);
+          const DVec3 err = 4.0 * eps * glm::abs(p) + std::abs(y) * DVec3(fe.x, 0.0, fe.y);
+          consider(s, p, glm::dot(nrm, nrm) > 0.0 ? nrm : DVec3(side.x, 0.0, side.y), err);
+        }
+      }
+    }
+  }
+  if (!(best < std::numeric_limits<double>::infinity())) return false;
+  hit.t = static_cast<float>((shift + best) / len);
+  hit.p = Vec3(best_p);
+  hit.p_error = Vec3(best_err) + gamma_bound(1) * glm::abs(hit.p);
+  hit.ng = Vec3(glm::normalize(best_n));
+  hit.uv = Vec2(0.0f);
+  hit.time = ray.time;
+  return true;
+}
+
+}  // namespace ris
