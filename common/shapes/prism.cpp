@@ -51,7 +51,7 @@ int crossings(const std::vector<CurveSegment>& segs, size_t begin, size_t end, c
   int count = 0;
   for (size_t k = begin; k < end; ++k) {
     const CurveSegment& s = segs[k];
-    const double zlo = std::min(s.start.y, s.end.y), zhi = std::max(s.start.y, s.end.y);
+    if (q.y < s.lo.y || q.y > s.hi.y || q.x > s.hi.x) continue;  // q's ray misses its rectangle
     double cz[4];
     coordinate(s, 1, cz);
     const double dz[3] = {cz[1], 2.0 * cz[2], 3.0 * cz[3]};
@@ -62,7 +62,6 @@ int crossings(const std::vector<CurveSegment>& segs, size_t begin, size_t end, c
     for (int i = 0; i < n_crit; ++i)
       if (crit[i] > ends[n - 1] && crit[i] < 1.0) ends[n++] = crit[i];
     ends[n++] = 1.0;
-    if (n == 2 && (q.y < zlo || q.y > zhi)) continue;  // monotone in z and q's line misses it
     auto z_at = [&](int i) { return i == 0 ? s.start.y : i == n - 1 ? s.end.y : s.at(ends[i]).y; };
     for (int i = 0; i + 1 < n; ++i) {
       if ((z_at(i) < q.y) == (z_at(i + 1) < q.y)) continue;
@@ -217,6 +216,13 @@ PrismCurve prism_curve(SplineKind kind, const std::vector<DVec2>& points) {
       throw std::invalid_argument("the prism's points do not close (POV-Ray ignores such a prism, with a warning)");
     segs[e - 1].end = segs[b].start;
   }
+  curve.lo = DVec2(std::numeric_limits<double>::infinity());
+  curve.hi = -curve.lo;
+  for (CurveSegment& s : segs) {
+    segment_bounds(s, s.lo, s.hi);
+    curve.lo = glm::min(curve.lo, s.lo);
+    curve.hi = glm::max(curve.hi, s.hi);
+  }
   // Outward: a counter-clockwise loop (in x, z) has its inside on the left of the tangent, so
   // (f'_z, -f'_x) points out; a loop held by an odd number of others bounds a hole.
   for (size_t l = 0; l + 1 < loop_begin.size(); ++l) {
@@ -225,13 +231,6 @@ PrismCurve prism_curve(SplineKind kind, const std::vector<DVec2>& points) {
     const int held = crossings(segs, 0, b, q) + crossings(segs, e, segs.size(), q);
     const double sign = (twice_area(segs, b, e) >= 0.0 ? 1.0 : -1.0) * (held % 2 ? -1.0 : 1.0);
     for (size_t k = b; k < e; ++k) segs[k].outward = sign;
-  }
-  curve.lo = DVec2(std::numeric_limits<double>::infinity());
-  curve.hi = -curve.lo;
-  for (CurveSegment& s : segs) {
-    segment_bounds(s, s.lo, s.hi);
-    curve.lo = glm::min(curve.lo, s.lo);
-    curve.hi = glm::max(curve.hi, s.hi);
   }
   return curve;
 }
