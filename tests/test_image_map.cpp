@@ -216,6 +216,9 @@ TEST_CASE("a missing or refused image_map file is FILE:LINE:COL with exit 2", "[
   std::ofstream(folder() + "/bad.png") << "not an image";
   CHECK_THROWS_WITH(scene_of("plane { z, 0 pigment { image_map { png \"bad.png\" } } }"), Catch::Contains("cannot decode"));
   CHECK_THROWS_WITH(scene_of("plane { z, 0 pigment { image_map { gif \"t.gif\" } } }"), Catch::Contains("outside the ris subset"));
+  for (const char* format : {"bmp", "pot"})
+    CHECK_THROWS_WITH(scene_of(std::string("plane { z, 0 pigment { image_map { ") + format + " \"t." + format + "\" } } }"),
+                      Catch::Contains(std::string("image_map format '") + format + "' is outside the ris subset"));
   // POV-Ray 3.7 refuses interpolate 0 ("Invalid interpolate value"); bicubic is not evaluated.
   CHECK_THROWS_WITH(scene_of("plane { z, 0 pigment { image_map { png \"t.png\" interpolate 0 } } }"),
                     Catch::Contains("invalid image_map interpolate"));
@@ -312,4 +315,15 @@ TEST_CASE("an image_map file is searched as an include file is: beside the file 
   small.max_file_mib = 1;
   CHECK_THROWS_WITH(load_scene(folder() + "/big.pov", small),
                     Catch::Contains("image_map file") && Catch::Contains("larger than the limit of 1 MiB"));
+}
+
+TEST_CASE("image_map decodes a file once for each gamma however close the gammas are", "[unit]") {
+  // gamma 1e-7 and the sRGB curve would both print as 0.000000.
+  const Scene s = scene_of(
+      "plane { z, 0 pigment { image_map { png \"t.png\" gamma srgb } } finish { diffuse 1 } }\n"
+      "plane { z, 1 pigment { image_map { png \"t.png\" gamma 0.0000001 } } finish { diffuse 1 } }",
+      "gammas.pov");
+  const Vec3 at(float(px(2.5)), float(py(0.5)), 0.0f);
+  CHECK(albedo_at(s.textures, s.materials.at(1).texture, at).r == Approx(texel(2, 0)).margin(1e-6));
+  CHECK(albedo_at(s.textures, s.materials.at(2).texture, at).r == Approx(std::pow(128.0 / 255.0, 1e-7)).margin(1e-6));
 }

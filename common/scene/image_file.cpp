@@ -9,6 +9,7 @@
 #include <cstring>
 #include <fstream>
 
+#include "common/image/image.hpp"
 #include "common/scene/image_map.hpp"
 
 // stb_image with internal linkage, as image_io.cpp compiles stb_image_write.
@@ -26,10 +27,6 @@
 namespace ris {
 
 namespace {
-float srgb_to_linear(float c) {
-  return c <= 0.04045f ? c / 12.92f : std::pow((c + 0.055f) / 1.055f, 2.4f);
-}
-
 std::uint32_t big_endian32(const unsigned char* b) {
   return std::uint32_t(b[0]) << 24 | std::uint32_t(b[1]) << 16 | std::uint32_t(b[2]) << 8 | std::uint32_t(b[3]);
 }

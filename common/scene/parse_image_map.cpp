@@ -14,7 +14,7 @@ namespace ris::sdl {
 
 namespace {
 const std::set<std::string>& refused_formats() {
-  static const std::set<std::string> k = {"gif", "tga", "iff", "ppm", "pgm", "tiff", "sys", "exr", "hdr", "function"};
+  static const std::set<std::string> k = {"gif", "tga", "iff", "ppm", "pgm", "tiff", "bmp", "pot", "sys", "exr", "hdr", "function"};
   return k;
 }
 }  // namespace
@@ -83,8 +83,7 @@ void Parser::parse_image_map(Pattern& pat) {
                        "' not found (searched the folder of the file that names it, then the include path)");
   }
   std::error_code ec;
-  const std::string key = fs::absolute(p, ec).lexically_normal().string() + " gamma " + std::to_string(gamma);
-  auto& cached = images_[key];
+  auto& cached = images_[{fs::absolute(p, ec).lexically_normal().string(), gamma}];
   if (!cached) {
     // The decoded texels (and stb_image's 8-bit copy) under the scene-size guard, read from the
     // header before anything is allocated.

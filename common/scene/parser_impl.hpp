@@ -349,7 +349,7 @@ class Parser {
   std::optional<Pigment> default_pigment_;
   std::vector<std::string> warned_;  // features warned about once
   ParsedScene out_;
-  std::map<std::string, std::shared_ptr<const ImageTexels>> images_;  // image_map files by path and gamma, decoded once
+  std::map<std::pair<std::string, double>, std::shared_ptr<const ImageTexels>> images_;  // image_map files by path and gamma, decoded once
 };
 
 bool is_object_keyword(const std::string& w);
