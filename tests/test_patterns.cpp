@@ -24,10 +24,23 @@ struct Textured {
 };
 
 const DVec3 kPoints[4] = {{0.3, 0.7, 0.1}, {-1.25, 2.5, -3.75}, {10.1, -0.2, 5.5}, {0.5, 0.5, 0.5}};
+
+using Cases = std::vector<std::pair<std::string, std::array<double, 4>>>;
+// Each pigment's value at the four points against POV-Ray's. The hit point is a float (10.1 is off
+// by 4e-7): with turbulence the value moves by 2e-6, so 1e-5 bounds the difference.
+void check_values(const Cases& cases, const DVec3 (&points)[4]) {
+  for (const auto& [pigment, expected] : cases) {
+    const Textured t(pigment);
+    for (int i = 0; i < 4; ++i) {
+      INFO(pigment << " at point " << i);
+      CHECK(t.at(points[i]) == Approx(expected[i]).margin(1e-5));
+    }
+  }
+}
 }  // namespace
 
 TEST_CASE("every continuous pattern gives POV-Ray's value at its check points", "[unit]") {
-  const std::vector<std::pair<std::string, std::array<double, 4>>> cases = {
+  const Cases cases = {
       {"bozo", {0.395001395, 0.565737269, 0.552333827, 0.473142170}},
       {"granite", {0.719502259, 0.246541710, 0.532434169, 0.730187856}},
       {"wrinkles", {0.461333204, 0.554431617, 0.592783661, 0.570481056}},
@@ -49,15 +62,37 @@ TEST_CASE("every continuous pattern gives POV-Ray's value at its check points", 
       {"granite turbulence 0.4 noise_generator 1", {0.203630075, 0.448071221, 0.455881557, 0.449001954}},
       {"wood", {0.476845379, 0.409870056, 0.203760008, 0.585786438}},
       {"gradient <1, 2, 0> poly_wave 2", {0.578000000, 0.458398034, 0.114224989, 0.450000000}},
+      {"crackle", {0.157559539, 0.292647850, 0.229587273, 0.540541911}},
+      {"crackle form <1, 0, 0>", {0.551982776, 0.291185946, 0.327453339, 0.263630205}},
+      {"crackle metric 1", {0.243861090, 0.412479790, 0.418396124, 0.739729359}},
+      {"crackle metric 3 offset 0.2", {0.135726123, 0.234431479, 0.164212368, 0.446697671}},
+      {"crackle solid", {0.432515687, 0.594811726, 0.478974096, 0.432515687}},
+      {"crackle offset 0.3 form <0.5, 0.5, 0.3>", {0.982002799, 0.836178449, 0.832351389, 0.917515280}},
+      {"crackle turbulence 0.3", {0.245600448, 0.282855920, 0.164032684, 0.491264189}},
   };
-  for (const auto& [pigment, expected] : cases) {
-    const Textured t(pigment);
-    for (int i = 0; i < 4; ++i) {
-      INFO(pigment << " at point " << i);
-      // The hit point is a float (10.1 is off by 4e-7): with turbulence the value moves by 2e-6.
-      CHECK(t.at(kPoints[i]) == Approx(expected[i]).margin(1e-5));
-    }
-  }
+  check_values(cases, kPoints);
+}
+
+TEST_CASE("mandel gives POV-Ray's value inside and outside the set for each type", "[unit]") {
+  // Points inside the set, near its boundary and outside it (c = x + i y); the values printed by
+  // POV-Ray 3.7.0 (docs/povray-patterns.md § 8) with its exterior and interior types and factors.
+  // The exterior point is exact in float (the hit point is one): the escape value is sensitive to c.
+  const DVec3 points[4] = {{-0.5, 0.1, 0.2}, {0.26, 0.5, -1}, {-0.75, 0.12, 3}, {0.3125, 0.625, 0}};
+  const Cases cases = {
+      {"mandel 25", {1.0, 1.0, 1.0, 0.32}},
+      {"mandel 50 interior 1, 1 exterior 2, 0.3", {0.260000000, 0.117561280, 0.898481105, 0.057114030}},
+      {"mandel 40 interior 2, 0.5 exterior 6, 0.2", {0.816029798, 0.113138040, 0.597397833, 0.570429549}},
+      {"mandel 60 interior 6, 2 exterior 1, 5", {0.142016632, 0.489651289, 0.416666667, 0.133333333}},
+      {"mandel 60 interior 3, 1 exterior 2, 1", {0.057607714, 0.467807888, 0.661603682, 0.190380100}},
+      {"mandel 100 interior 4, 1 exterior 0, 0.25", {0.135379337, 0.053171085, 0.25, 0.25}},
+      {"mandel 100 interior 5, 3 exterior 3, 0.1", {0.009955946, 0.656576884, 0.703224122, 0.284578674}},
+      {"mandel 100 interior 0, 0.7 exterior 4, 0.1", {0.7, 0.7, 0.011451207, 0.003624458}},
+      {"mandel 100 exterior 5, 0.1", {1.0, 1.0, 0.880759220, 0.809850218}},
+  };
+  check_values(cases, points);
+  test::check_scene_error("plane { y, 0 pigment { mandel 10 exterior 7, 1 } }", "exterior type must be", 1, 43);
+  test::check_scene_error("plane { y, 0 pigment { mandel 10 exponent 3 } }", "exponents other than 2", 1, 43);
+  test::check_scene_error("plane { y, 0 pigment { crackle metric 0 } }", "metric must be positive", 1, 39);
 }
 
 TEST_CASE("noise stays between 0 and 1 and is continuous and is POV-Ray's lattice", "[unit]") {

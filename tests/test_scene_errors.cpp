@@ -51,11 +51,11 @@ TEST_CASE("unknown keywords and unsupported constructs are named", "[unit]") {
   check_error("cylinder { 0, y, 1 pigment { rgb 1 } finish { emission 1 } }", "emitting cylinder", 1, 1);
   check_error("#if (1) sphere { 0, 1 }", "#if has no #end before the end of the file", 1, 1);
   check_error("#macro M() sphere { 0, 1 }", "#macro has no #end before the end of the file", 1, 1);
-  check_error("sphere { 0, 1 pigment { crackle } }", "pigment pattern 'crackle'", 1, 25);
+  check_error("sphere { 0, 1 pigment { cells } }", "pigment pattern 'cells'", 1, 25);
   check_error("sphere { 0, 1 finish { irid { 0.3 } } }", "irid", 1, 24);
   check_error("camera { fisheye }", "fisheye", 1, 10);
   check_error("sphere { 0, 1 frobnicate }", "expected an object modifier", 1, 15);
-  check_error("sky_sphere { pigment { crackle } }", "pigment pattern 'crackle'", 1, 24);
+  check_error("sky_sphere { pigment { cells } }", "pigment pattern 'cells'", 1, 24);
   check_error("sky_sphere { pigment { checker } translate clock * x }", "sky would move", 1, 1);
   check_error("RectLight(0, x, z, 1)", "#include \"ris.inc\"", 1, 1);
   check_error("#include \"no_such_file.inc\"", "not found", 1, 10);

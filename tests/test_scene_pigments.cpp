@@ -151,13 +151,13 @@ TEST_CASE("hexagon tiles x-z with three colours no two neighbours share", "[unit
 }
 
 TEST_CASE("patterns ris does not evaluate may be declared and are an error where used", "[unit]") {
-  CHECK_NOTHROW(load_scene_from_string("#declare P = pigment { crackle turbulence 1 color_map { [0 rgb 1] [1 rgb 0] } }\n"
+  CHECK_NOTHROW(load_scene_from_string("#declare P = pigment { cells turbulence 1 color_map { [0 rgb 1] [1 rgb 0] } }\n"
                                        "sphere { 0, 1 }",
                                        "p.pov"));
-  test::check_scene_error("#declare P = pigment { crackle color_map { [0 rgb 1] [1 rgb 0] } }\n"
+  test::check_scene_error("#declare P = pigment { cells color_map { [0 rgb 1] [1 rgb 0] } }\n"
                           "sphere { 0, 1 pigment { P } }",
-                          "pigment pattern 'crackle' is outside the ris subset", 1, 24);
-  test::check_scene_error("plane { y, 0 pigment { checker pigment { crackle }, rgb 1 } }", "'crackle'", 1, 42);
+                          "pigment pattern 'cells' is outside the ris subset", 1, 24);
+  test::check_scene_error("plane { y, 0 pigment { checker pigment { cells }, rgb 1 } }", "'cells'", 1, 42);
   test::check_scene_error("plane { y, 0 pigment { checker rgb 1 rgbt <1, 1, 1, 0.5> } }", "filter or transmit", 1, 1);
   test::check_scene_error("plane { y, 0 pigment { checker rgb 1 rgb 0 } finish { emission 1 } }", "emitting finish", 1, 1);
   test::check_scene_error("plane { y, 0 pigment { hexagon rgb 1, rgb 0 } }", "hexagon takes 3 colours", 1, 24);

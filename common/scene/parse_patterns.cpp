@@ -48,6 +48,8 @@ const std::map<std::string, PatternInfo>& continuous_patterns() {
       {"wood", {Function::Wood, Wave::Triangle, {{0.6, {0.666, 0.312, 0.2}}, {0.6, {0.4, 0.1333, 0.066}}}}},
       {"ripples", {Function::Ripples, Wave::Ramp, gray}},
       {"waves", {Function::Waves, Wave::Ramp, gray}},
+      {"crackle", {Function::Crackle, Wave::Ramp, gray}},
+      {"mandel", {Function::Mandel, Wave::Ramp, gray}},
   };
   return k;
 }
@@ -70,6 +72,8 @@ void Parser::parse_continuous_pattern(Pattern& pat, const Token& kw) {
     pat.scalar.axis = axis / len;
   } else if (info.function == Function::Spiral1 || info.function == Function::Spiral2) {
     pat.scalar.arms = static_cast<int>(parse_float("the spiral's number of arms"));
+  } else if (info.function == Function::Mandel) {
+    pat.scalar.mandel_iterations = static_cast<int>(parse_count("mandel's iterations", 0, 1000000));
   }
   for (const auto& [key, c] : info.default_map) {
     Pigment e;
@@ -92,6 +96,10 @@ bool Parser::parse_pattern_modifier(Pattern& pat, const Token& k) {
     s.octaves.lambda = static_cast<float>(parse_float("lambda"));
   } else if (w == "agate_turb" && mapped && s.function == Function::Agate) {
     s.agate_turb = parse_float("agate_turb");
+  } else if (mapped && s.function == Function::Crackle && (w == "form" || w == "metric" || w == "offset" || w == "solid")) {
+    parse_crackle_modifier(s, k);
+  } else if (mapped && s.function == Function::Mandel && (w == "exterior" || w == "interior" || w == "exponent")) {
+    parse_mandel_modifier(s, k);
   } else if (!mapped && (w == "frequency" || w == "phase" || w == "noise_generator" || w == "poly_wave" ||
                          w == "triangle_wave" || w == "sine_wave" || w == "scallop_wave" || w == "cubic_wave")) {
     if (w == "frequency" || w == "phase" || w == "noise_generator" || (w == "poly_wave" && at_float_start()))

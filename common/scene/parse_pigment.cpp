@@ -1,6 +1,6 @@
 // parse_pigment: pigment { } bodies (POV-Ray 3.4.6.1): a solid colour, a declared pigment, or one of
 // the patterns ris evaluates (checker, hexagon, brick, average, image_map, and the continuous patterns of
-// parse_patterns.cpp with a colour or pigment map), with their transforms. Another pattern (crackle,
+// parse_patterns.cpp with a colour or pigment map), with their transforms. Another pattern (cells,
 // image_pattern, ...) is read past and remembered as unsupported: a scene may declare it (textures.inc
 // declares dozens), placing it on an object is the error.
 #include <algorithm>
@@ -14,8 +14,8 @@ namespace ris::sdl {
 namespace {
 const std::set<std::string>& unsupported_patterns() {
   static const std::set<std::string> k = {
-      "aoi", "boxed", "cells", "crackle", "cubic", "cylindrical", "density_file", "facets", "function",
-      "image_pattern", "julia", "magnet", "mandel", "object", "pavement", "pigment_pattern",
+      "aoi", "boxed", "cells", "cubic", "cylindrical", "density_file", "facets", "function",
+      "image_pattern", "julia", "magnet", "object", "pavement", "pigment_pattern",
       "quilted", "slope", "spherical", "square", "tiling", "triangular"};
   return k;
 }

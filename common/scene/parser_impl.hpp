@@ -271,6 +271,7 @@ class Parser {
   ExprPtr parse_full_expr();     // inside ( ): also relations, & | and ?:
   ExprPtr parse_primary(const Token& tok);
   ExprPtr parse_builtin_call(const Token& tok);
+  ExprPtr parse_extent(const Token& tok);  // parse_extent.cpp: min_extent(OBJ), max_extent(OBJ)
   ExprPtr parse_color();         // a colour (5-vector) with POV's colour keywords
   Value eval_static(const ExprPtr& e, const char* what);  // constant over the shutter, or an error
   double parse_float(const char* what);         // within float's range (|x| <= FLT_MAX)
@@ -306,11 +307,15 @@ class Parser {
   // map, which a colour_map replaces), and the modifiers of a pattern's value (false: none of them).
   void parse_continuous_pattern(Pattern& pat, const Token& kw);
   bool parse_pattern_modifier(Pattern& pat, const Token& k);
+  void parse_crackle_modifier(patterns::ScalarPattern& s, const Token& k);  // parse_crackle.cpp: form, metric, offset, solid
+  void parse_mandel_modifier(patterns::ScalarPattern& s, const Token& k);   // parse_mandel.cpp: exterior, interior, exponent
   void parse_image_map(Pattern& pat);  // parse_image_map.cpp: the body after the keyword
   Texture parse_texture_checker(const Token& kw);  // parse_texture.cpp: texture { checker texture { } texture { } }
   Finish parse_finish_body();
   Interior parse_interior_body();
   NodePtr parse_light_source(const Token& kw);
+  enum class PhotonsIn { Global, Light, Object };
+  void parse_photons(const Token& kw, PhotonsIn where);  // parse_photons.cpp: read, checked, skipped
   NodePtr parse_ris_light(const Token& kw);
 
   // ---- statements (parser.cpp)

@@ -198,4 +198,9 @@ const std::vector<WaveSource>& wave_sources() {
   return k;
 }
 
+int lattice_hash3(int a, int b, int c) {
+  const auto& h = tables().hash;
+  return h[h[h[a & 0xFFF] ^ (b & 0xFFF)] ^ (c & 0xFFF)];
+}
+
 }  // namespace ris::patterns

@@ -39,4 +39,8 @@ struct WaveSource {
 };
 const std::vector<WaveSource>& wave_sources();
 
+// POV-Ray's Hash3d: the lattice hash of the integer cell (a, b, c), each taken modulo 4096, in
+// [0, 4096) (crackle's cell points are drawn by it).
+int lattice_hash3(int a, int b, int c);
+
 }  // namespace ris::patterns

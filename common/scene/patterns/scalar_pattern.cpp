@@ -27,6 +27,8 @@ double raw_value(const ScalarPattern& s, const DVec3& p) {
     case Function::Spiral2: return geometric_value(s, p);
     case Function::Ripples:
     case Function::Waves: return ripples_value(s, p);
+    case Function::Crackle: return crackle_value(s, p);
+    case Function::Mandel: return mandel_value(s, p);
     default: return noise_value(s, p);
   }
 }

@@ -26,6 +26,8 @@ enum class Function {
   Wood,      // the distance from the z axis, turbulent
   Ripples,   // ten spherical waves of one frequency
   Waves,     // ten spherical waves of their own frequencies
+  Crackle,   // distances to the nearest cell points of a random lattice (crackle.cpp)
+  Mandel,    // the Mandelbrot iteration of x + i y (mandel.cpp)
 };
 
 enum class Wave { Ramp, Sine, Triangle, Scallop, Cubic, Poly };
@@ -41,6 +43,15 @@ struct ScalarPattern {
   double frequency = 1.0, phase = 0.0;
   Wave wave = Wave::Ramp;
   double exponent = 1.0;  // Poly
+  // Crackle: the weights of the three nearest distances, the Minkowski metric, the offset added to
+  // each distance, and solid (the noise at the nearest cell point instead)
+  DVec3 crackle_form{-1.0, 1.0, 0.0};
+  double crackle_metric = 2.0, crackle_offset = 0.0;
+  bool crackle_solid = false;
+  // Mandel: the iterations, and the value's type (0-6) and factor outside and inside the set
+  int mandel_iterations = 0;
+  int exterior_type = 1, interior_type = 0;
+  double exterior_factor = 1.0, interior_factor = 1.0;
 };
 
 // The pattern's function alone (no warp, no wave) at p in the pattern's space.
