@@ -54,6 +54,7 @@ TEST_CASE("unknown keywords and unsupported constructs are named", "[unit]") {
   check_error("sphere { 0, 1 pigment { cells } }", "pigment pattern 'cells'", 1, 25);
   check_error("sphere { 0, 1 finish { irid { 0.3 } } }", "irid", 1, 24);
   check_error("camera { fisheye }", "fisheye", 1, 10);
+  check_error("light_source { 0, 1 photons {\n  target } }", "unknown photons item 'target'", 2, 3);
   check_error("sphere { 0, 1 frobnicate }", "expected an object modifier", 1, 15);
   check_error("sky_sphere { pigment { cells } }", "pigment pattern 'cells'", 1, 24);
   check_error("sky_sphere { pigment { checker } translate clock * x }", "sky would move", 1, 1);

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "common/scene/loader.hpp"
+#include "tests/support/scene_error.hpp"
 
 using namespace ris;
 
@@ -536,6 +537,40 @@ TEST_CASE("global_settings are read or reported as ignored", "[unit]") {
   int ignored = 0;
   for (const auto& w : s.warnings) ignored += w.find("ignored") != std::string::npos;
   CHECK(ignored == 3);  // ambient_light, radiosity, noise_generator
+}
+
+TEST_CASE("photons in global_settings and a light and an object are read and skipped with one warning", "[unit]") {
+  Scene s = load("global_settings { photons { spacing 0.02 count 2000 gather 20, 100 media 100, 2 jitter 0.4 "
+                 "max_trace_level 3 adc_bailout 0.01 save_file \"a.ph\" autostop 0 expand_thresholds 0.2, 40 "
+                 "radius 1, 2, 3, 4 } }\n"
+                 "light_source { <0, 5, 0> rgb 1 photons { refraction on reflection off area_light } }\n"
+                 "sphere { 0, 1 photons { target 0.5 refraction on reflection on collect off pass_through } }\n"
+                 "sphere { 2*x, 1 photons { target } }");
+  CHECK(s.spheres.size() == 2);
+  int photons = 0;
+  for (const auto& w : s.warnings) photons += w.find("photons { } skipped") != std::string::npos;
+  CHECK(photons == 1);
+  // Each place has its own items, as in POV-Ray 3.7's parser.
+  CHECK_THROWS_WITH(load("light_source { 0, 1 photons { target } }"), Catch::Contains("unknown photons item"));
+  CHECK_THROWS_WITH(load("sphere { 0, 1 photons { spacing 0.1 } }"), Catch::Contains("unknown photons item"));
+  CHECK_THROWS_WITH(load("global_settings { photons { refraction on } }"), Catch::Contains("unknown photons item"));
+  CHECK_THROWS_WITH(load("global_settings { photons { gather 100, 20 } }"), Catch::Contains("must not exceed"));
+  CHECK_THROWS_WITH(load("global_settings { photons { media 10, 0 } }"), Catch::Contains("must be positive"));
+  CHECK_THROWS_WITH(load("sphere { 0, 1 photons { refraction } }"), Catch::Contains("1:36: error: expected an expression"));
+}
+
+TEST_CASE("no_reflection and double_illuminate are skipped with a warning and no_image is refused where placed", "[unit]") {
+  Scene s = load("sphere { 0, 1 no_reflection double_illuminate on }\nsphere { 2*x, 1 no_reflection off no_image off }");
+  CHECK(s.spheres.size() == 2);
+  int no_reflection = 0, double_illuminate = 0;
+  for (const auto& w : s.warnings) {
+    no_reflection += w.find("no_reflection ignored") != std::string::npos;
+    double_illuminate += w.find("double_illuminate ignored") != std::string::npos;
+  }
+  CHECK(no_reflection == 1);  // the second sphere's is off
+  CHECK(double_illuminate == 1);
+  CHECK_NOTHROW(load("#declare S = sphere { 0, 1 no_image }"));
+  test::check_scene_error("#declare S = sphere { 0, 1 no_image }\nobject { S }", "no_image is outside the ris subset", 1, 28);
 }
 
 TEST_CASE("includes resolve beside the including file then in include dirs", "[unit]") {

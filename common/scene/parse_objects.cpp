@@ -205,18 +205,21 @@ bool Parser::parse_modifier(Node& n) {
     n.no_shadow = true;
   } else if (w == "hollow" || w == "double_illuminate" || w == "sturm" || w == "no_radiosity") {
     Token k = take();
-    if (w == "hollow") parse_optional_bool();
-    if (w != "hollow") warn(k.pos, w + " ignored");
+    const bool on = parse_optional_bool();  // each takes an optional boolean, as in POV-Ray 3.7
+    if (w != "hollow" && on) warn(k.pos, w + " ignored");
   } else if (w == "normal") {
     Token k = take();
     skip_block(k.pos);
     warn_once("normal", k.pos, "normal { } (bump mapping) skipped: ris shades with the true surface normal");
   } else if (w == "bounded_by" && n.kind != Node::Kind::Quartic) {
     skip_block(take().pos);  // a bounding hint for POV-Ray's own speed: no effect on the image
-  } else if (w == "photons" || w == "radiosity") {
+  } else if (w == "photons") {
+    const Token k = take();
+    parse_photons(k, PhotonsIn::Object);
+  } else if (w == "radiosity") {
     Token k = take();
     skip_block(k.pos);
-    warn_once(w, k.pos, w + " { } skipped: path tracing needs no photon or radiosity settings");
+    warn_once(w, k.pos, w + " { } skipped: path tracing needs no radiosity settings");
   } else if (w == "clipped_by" || (w == "bounded_by" && n.kind == Node::Kind::Quartic)) {
     // A quartic's bounded_by clips it (parse_quartic.cpp); bounded_by { clipped_by } is that clip.
     const Token k = take();
@@ -237,8 +240,17 @@ bool Parser::parse_modifier(Node& n) {
       }
     }
     expect_punct("}", (std::string("to close ") + w).c_str());
-  } else if (w == "inverse" || w == "no_image" || w == "no_reflection" || w == "open" ||
-             w == "interior_texture") {
+  } else if (w == "no_reflection") {
+    const Token k = take();
+    if (parse_optional_bool()) warn_once(w, k.pos, "no_reflection ignored: ris shows every object on every path (mirrors too)");
+  } else if (w == "no_image") {
+    const Token k = take();
+    if (parse_optional_bool() && n.unsupported.empty()) {
+      n.unsupported = "no_image is outside the ris subset: an object that mirrors and shadows show but the camera "
+                      "does not has no physical counterpart, and drawing it would show what the scene hides";
+      n.unsupported_pos = k.pos;
+    }
+  } else if (w == "inverse" || w == "open" || w == "interior_texture") {
     Token k = take();
     if (w == "interior_texture") skip_block(k.pos);
     if (n.unsupported.empty()) {
@@ -337,7 +349,9 @@ NodePtr Parser::parse_light_source(const Token& kw) {
     } else if (w == "media_attenuation" || w == "media_interaction") {
       parse_optional_bool();
       warn(k.pos, w + " ignored");
-    } else if (w == "cylinder" || w == "projected_through" || w == "photons") {
+    } else if (w == "photons") {
+      parse_photons(k, PhotonsIn::Light);
+    } else if (w == "cylinder" || w == "projected_through") {
       fail(k.pos, "light_source item '" + w + "' is outside the ris subset");
     } else {
       fail(k.pos, "unknown light_source item " + describe(k));

@@ -575,6 +575,8 @@ void Parser::parse_global_settings() {
     } else if (w == "ambient_light") {
       parse_ignored_color("ambient_light");
       warn(k.pos, "ambient_light ignored (ambient is not physical)");
+    } else if (w == "photons") {
+      parse_photons(k, PhotonsIn::Global);
     } else if (peek().is_punct("{")) {
       skip_block(k.pos);
       warn(k.pos, "global_settings " + w + " { } ignored (outside the ris subset)");
