@@ -222,7 +222,8 @@ ExprPtr Parser::parse_builtin_call(const Token& tok) {
     next = next * 1812433253u + 12345u;
     return number(static_cast<double>(next) / 4294967295.0);
   }
-  if (w == "min_extent" || w == "max_extent" || w == "inside" || w == "trace" || w == "vturbulence")
+  if (w == "min_extent" || w == "max_extent") return parse_extent(tok);
+  if (w == "inside" || w == "trace" || w == "vturbulence")
     fail(pos, w + "() is outside the ris subset");
   return nullptr;
 }
