@@ -73,6 +73,16 @@ TEST_CASE("every continuous pattern gives POV-Ray's value at its check points", 
   check_values(cases, kPoints);
 }
 
+TEST_CASE("crackle finds the nearest points two cells away as POV-Ray does", "[unit]") {
+  // Points (exact in float) whose nearest or second nearest cell point lies in a cell two steps
+  // away along an axis: the 27 adjacent cells alone would give 0.5895, 0.2287 and 0.0969 (found by
+  // a scan of 2e6 points against a copy that searches those alone). POV-Ray 3.7.0's values.
+  const Textured t("crackle");
+  CHECK(t.at({8.03125, -4.75, 9.578125}) == Approx(0.577117532).margin(1e-6));
+  CHECK(t.at({-3.890625, 11.046875, -9.109375}) == Approx(0.200576817).margin(1e-6));
+  CHECK(t.at({-18.890625, -9.953125, 3.984375}) == Approx(0.084006237).margin(1e-6));
+}
+
 TEST_CASE("mandel gives POV-Ray's value inside and outside the set for each type", "[unit]") {
   // Points inside the set, near its boundary and outside it (c = x + i y); the values printed by
   // POV-Ray 3.7.0 (docs/povray-patterns.md § 8) with its exterior and interior types and factors.
