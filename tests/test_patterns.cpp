@@ -81,6 +81,9 @@ TEST_CASE("crackle finds the nearest points two cells away as POV-Ray does", "[u
   CHECK(t.at({8.03125, -4.75, 9.578125}) == Approx(0.577117532).margin(1e-6));
   CHECK(t.at({-3.890625, 11.046875, -9.109375}) == Approx(0.200576817).margin(1e-6));
   CHECK(t.at({-18.890625, -9.953125, 3.984375}) == Approx(0.084006237).margin(1e-6));
+  // Far out (a pattern space scaled by 1e-30) the cell index is held where an int holds it.
+  const float far = Textured("crackle scale 1e-30").at({0.5, -0.25, 2});
+  CHECK((far >= 0.0f && far <= 1.0f));
 }
 
 TEST_CASE("mandel gives POV-Ray's value inside and outside the set for each type", "[unit]") {

@@ -50,9 +50,9 @@ DVec3 cell_point(int x, int y, int z) {
 
 double crackle_value(const ScalarPattern& s, const DVec3& p) {
   // floor (not POV-Ray's FLOOR) of p - 1e-10: a point on a cell face belongs to the lower cell.
-  const int cx = static_cast<int>(std::floor(p.x - 1e-10));
-  const int cy = static_cast<int>(std::floor(p.y - 1e-10));
-  const int cz = static_cast<int>(std::floor(p.z - 1e-10));
+  // Beyond 1e9 (no cell resolves there) the index is held at 1e9, where an int can hold it.
+  auto cell = [](double v) { return static_cast<int>(std::clamp(std::floor(v - 1e-10), -1e9, 1e9)); };
+  const int cx = cell(p.x), cy = cell(p.y), cz = cell(p.z);
   const double m = s.crackle_metric;
   // The metric's sum |d_x|^m + |d_y|^m + |d_z|^m (the m-th power of the distance).
   auto metric_sum = [m](const DVec3& d) {
