@@ -1,8 +1,8 @@
-// Tests of common/shapes/poly_roots and common/shapes/torus: the root finder on polynomials with
-// known roots (simple, double, close and wide-ranging), and POV-Ray's torus against closed forms
-// (hits and normals of rays along the axes, the tangent ray of the tube's top) from 1e-5 to 1e5
-// units, the nearest hit checked against an independent march of the inside test, and robust
-// offsets (a ray leaving the outer equator outward never finds the torus again).
+// Tests of common/shapes/poly_roots and common/shapes/torus: the root finder on quartics and
+// sextics with known roots (simple, double, close and wide-ranging), and POV-Ray's torus against
+// closed forms (hits and normals of rays along the axes, the tangent ray of the tube's top) from
+// 1e-5 to 1e5 units, the nearest hit checked against an independent march of the inside test, and
+// robust offsets (a ray leaving the outer equator outward never finds the torus again).
 #include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
@@ -82,6 +82,34 @@ TEST_CASE("poly_roots finds simple roots of quartics to a few ulps", "[unit]") {
   CHECK(solve({1.0, 0.0, 1.0}, -10.0, 10.0).empty());
   CHECK(solve({0.0, 0.0, 0.0, 0.0, 0.0}, -1.0, 1.0).empty());
   CHECK(solve({3.0, -2.0}, 0.0, 2.0).at(0) == Approx(1.5));
+}
+
+TEST_CASE("poly_roots finds the simple and double roots of sextics from 1e-5 to 1e5", "[unit]") {
+  static_assert(kMaxPolyDegree >= 6, "a lathe's cubic segment gives a sextic");
+  for (double scale : {1e-5, 1.0, 1e5}) {
+    const std::vector<double> want{-2.5 * scale, -1.0 * scale, 0.25 * scale,
+                                   0.5 * scale,  3.0 * scale,  40.0 * scale};
+    const std::vector<double> got = solve(from_roots(want), -50.0 * scale, 50.0 * scale);
+    INFO("scale " << scale);
+    REQUIRE(got.size() == 6);
+    for (int i = 0; i < 6; ++i) CHECK(got[i] == Approx(want[i]).epsilon(1e-11));
+    const std::vector<double> inside = solve(from_roots(want), 0.3 * scale, 4.0 * scale);
+    REQUIRE(inside.size() == 2);
+    CHECK(inside[0] == Approx(0.5 * scale).epsilon(1e-11));
+    CHECK(inside[1] == Approx(3.0 * scale).epsilon(1e-11));
+  }
+  // (x - 1)^2 (x + 2) (x - 4) (x^2 + 1): a double root among simple ones and a complex pair.
+  std::vector<double> c = from_roots({1.0, 1.0, -2.0, 4.0});
+  std::vector<double> sextic(7, 0.0);
+  for (size_t i = 0; i < c.size(); ++i) {
+    sextic[i] += c[i];
+    sextic[i + 2] += c[i];
+  }
+  const std::vector<double> got = solve(sextic, -5.0, 5.0);
+  REQUIRE(got.size() == 3);
+  CHECK(got[0] == Approx(-2.0).epsilon(1e-12));
+  CHECK(got[1] == Approx(1.0).epsilon(1e-7));
+  CHECK(got[2] == Approx(4.0).epsilon(1e-12));
 }
 
 TEST_CASE("poly_roots reports a double root once and at its place to half the digits", "[unit]") {

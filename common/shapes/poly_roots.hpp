@@ -1,5 +1,5 @@
-// poly_roots: the real roots of a polynomial of degree up to 4 in an interval, for the surfaces
-// whose ray equation is a quartic (torus). Root isolation by the derivative (Yuksel,
+// poly_roots: the real roots of a polynomial of degree up to 6 in an interval, for the surfaces
+// whose ray equation is a quartic (torus) or, in a spline's parameter, a sextic (lathe). Root isolation by the derivative (Yuksel,
 // "High-Performance Polynomial Root Finding for Graphics", HPG 2022;
 // docs/analytic-oracles.md § D.13): the roots of p' split [lo, hi] into pieces on which p is
 // monotone, so each piece holds at most one root, found where p changes sign by Newton's method
@@ -11,7 +11,7 @@
 
 namespace ris {
 
-inline constexpr int kMaxPolyDegree = 4;
+inline constexpr int kMaxPolyDegree = 6;
 
 // p(x) = c[0] + c[1] x + ... + c[degree] x^degree, degree <= kMaxPolyDegree. Writes the roots in
 // [lo, hi] to roots in increasing order and returns how many (at most degree). A leading
