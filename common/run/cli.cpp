@@ -196,7 +196,7 @@ void Cli::add_render_options(RenderOptions* o) {
   add_flag("quiet", &o->quiet, "no progress bar");
   add_string_list("include", &o->include_dirs, "directory searched by #include, repeatable");
   add_uint32("max-scene-size", &o->max_scene_mib,
-             "the largest scene or include file in MiB (default 1024, a guard against runaway input)", 1,
+             "the largest scene, include or decoded image_map file in MiB (default 1024, a guard against runaway input)", 1,
              1u << 20);
   add_positional("SCENE.pov", &o->scene, "the scene in the POV-Ray 3.7 SDL subset");
   add_check([this, o]() -> std::string {
