@@ -336,15 +336,16 @@ bool Prism::intersect(const Ray& ray, float tmax, Hit& hit) const {
       for (double& e : c_error) e *= 8.0 * eps;
       double w[kMaxPolyDegree];
       const int n = poly_roots(c, 3, 0.0, 1.0, w, c_error);
+      // The coefficients' magnitudes bound the rounding of f's evaluation at any w in [0, 1]
+      // (Horner over the coefficients).
+      DVec2 fe(0.0);
+      for (int k = 0; k < 4; ++k) fe += glm::abs(seg.c[k]);
+      fe *= 8.0 * eps;
       for (int r = 0; r < n; ++r) {
         const DVec2 f = seg.at(w[r]), t = seg.tangent(w[r]);
         DVec2 side(t.y, -t.x);
         if (!(glm::dot(side, side) > 0.0)) side = DVec2(seg.end.y - seg.start.y, seg.start.x - seg.end.x);
         side *= seg.outward;
-        // |f| bounds the rounding of f's evaluation (Horner over the coefficients).
-        DVec2 fe(0.0);
-        for (int k = 0; k < 4; ++k) fe += glm::abs(seg.c[k]);
-        fe *= 8.0 * eps;
         if (!conic) {
           const double s = ((f.x - o.x) * d.x + (f.y - o.z) * d.z) / dxz2;
           const double y = o.y + s * d.y;
