@@ -1,7 +1,10 @@
 // Tests for common/mis: the heuristics against their definitions (Veach 1997, ch. 9;
 // docs/analytic-oracles.md § A.11) and the edge cases of D.5.
+#include <bit>
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <cstdint>
+#include <iterator>
 #include <limits>
 #include <vector>
 
@@ -231,6 +234,26 @@ TEST_CASE("each heuristic matches its definition", "[unit]") {
   CHECK(mis_weight_2({Heuristic::Power, 2.0f}, 1.0f, 2.0f) == Approx(0.2f));
   CHECK(mis_weight_2({Heuristic::Balance}, 1.0f, 3.0f) == Approx(0.25f));
   CHECK(std::isnan(mis_weight({}, 3, q)));  // strategy index out of range
+}
+
+// mis_weight_2's shortcut for two finite pdfs (the path tracers' case) must be the general
+// mis_weight bit for bit: the images do not change when it applies.
+TEST_CASE("mis_weight_2 gives mis_weight's bits for two strategies", "[unit]") {
+  Pcg32 rng(11, 2);
+  int compared = 0;
+  for (int trial = 0; trial < 20000; ++trial) {
+    const float q[2] = {std::ldexp(0.5f + rng.next_float(), static_cast<int>(rng.next_bounded(80)) - 40),
+                        trial % 7 == 0 ? 0.0f
+                                       : std::ldexp(0.5f + rng.next_float(),
+                                                    static_cast<int>(rng.next_bounded(80)) - 40)};
+    for (const MisParams& p : kAll) {
+      INFO("heuristic " << heuristic_name(p.heuristic) << " q " << q[0] << " " << q[1]);
+      REQUIRE(std::bit_cast<uint32_t>(mis_weight_2(p, q[0], q[1])) ==
+              std::bit_cast<uint32_t>(mis_weight(p, 0, q)));
+      ++compared;
+    }
+  }
+  CHECK(compared == 20000 * static_cast<int>(std::size(kAll)));
 }
 
 TEST_CASE("invalid heuristic parameters are reported", "[unit]") {

@@ -77,15 +77,16 @@ float mis_weight(const MisParams& p, int i, std::span<const float> n_pdf) {
 }
 
 float mis_weight_2(const MisParams& p, float n_pdf_this, float n_pdf_other) {
-  // The path tracers' case at every vertex: the power heuristic of exponent 2 on two finite pdfs,
-  // this one positive. The operations of mis_weight above in the same order, without its loops
-  // (q_max = max(0, this, other) = max(this, other); sum = 0 + r_this^2 + r_other^2), so the
-  // same bits.
-  if (p.heuristic == Heuristic::Power && p.beta == 2.0f && n_pdf_this > 0.0f &&
-      n_pdf_other >= 0.0f && !std::isinf(n_pdf_this) && !std::isinf(n_pdf_other) &&
-      mis_params_valid(p)) {
+  // The path tracers' case at every vertex: the power heuristic of exponent 2, or the balance
+  // heuristic, on two finite pdfs, this one positive. The operations of mis_weight above in the
+  // same order, without its loops (q_max = max(0, this, other) = max(this, other); sum = 0 +
+  // r_this^2 + r_other^2, or 0 + r_this + r_other), so the same bits.
+  const bool power_2 = p.heuristic == Heuristic::Power && p.beta == 2.0f;
+  if ((power_2 || p.heuristic == Heuristic::Balance) && n_pdf_this > 0.0f && n_pdf_other >= 0.0f &&
+      !std::isinf(n_pdf_this) && !std::isinf(n_pdf_other) && mis_params_valid(p)) {
     const float q_max = std::max(n_pdf_this, n_pdf_other);
     const float r_this = n_pdf_this / q_max, r_other = n_pdf_other / q_max;
+    if (!power_2) return r_this / (r_this + r_other);
     return r_this * r_this / (r_this * r_this + r_other * r_other);
   }
   const float q[2] = {n_pdf_this, n_pdf_other};
