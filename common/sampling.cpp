@@ -99,8 +99,6 @@ Vec3 sample_cosine_hemisphere(Vec2 u) {
   return lift(p.r, p.phi, std::sqrt(std::max(0.0f, (1 - r) * (1 + r))));
 }
 
-float pdf_sa_cosine_hemisphere(float cos_theta) { return cos_theta > 0 ? cos_theta * kInvPi : 0.0f; }
-
 Vec2 invert_cosine_hemisphere(Vec3 w) { return invert_concentric_disk(Vec2(w.x, w.y)); }
 
 // --- cone ----------------------------------------------------------------------------------------
@@ -166,14 +164,6 @@ Vec2 invert_phong_lobe(Vec3 w, float n) {
   const float t = one_minus_cos_theta(w);
   const float u0 = t >= 1 ? 1.0f : -std::expm1((n + 1) * std::log1p(-t));
   return clamp_unit(Vec2(u0, azimuth_fraction(w)));
-}
-
-// --- measure conversion --------------------------------------------------------------------------
-
-float area_to_solid_angle(float pdf_area, float dist2, float abs_cos_at_light) {
-  if (pdf_area == 0) return 0.0f;
-  if (abs_cos_at_light == 0) return kInfinity;
-  return pdf_area * dist2 / abs_cos_at_light;
 }
 
 }  // namespace ris

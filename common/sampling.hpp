@@ -33,7 +33,8 @@ Vec2 invert_uniform_sphere(Vec3 w);
 
 // Cosine-weighted hemisphere (Malley's method on the concentric disk): cos(theta)/pi, 0 below z = 0.
 Vec3 sample_cosine_hemisphere(Vec2 u);
-float pdf_sa_cosine_hemisphere(float cos_theta);
+// Inline, as area_to_solid_angle below: each path vertex calls them from the BSDF and the lights.
+inline float pdf_sa_cosine_hemisphere(float cos_theta) { return cos_theta > 0 ? cos_theta * kInvPi : 0.0f; }
 Vec2 invert_cosine_hemisphere(Vec3 w);
 
 // Uniform in the cone around +z of half-angle theta_max, given one_minus_cos_max = 1 - cos(theta_max)
@@ -65,6 +66,10 @@ Vec2 invert_phong_lobe(Vec3 w, float n);
 // The one conversion of a pdf per unit area at a point on a light (or surface) to a pdf per
 // steradian at the receiver: pdf_area * dist^2 / |cos theta_light| (pbrt-v4 eq. 4.9).
 // A grazing light point (cos = 0) gives +inf (the sample carries no energy); pdf_area = 0 gives 0.
-float area_to_solid_angle(float pdf_area, float dist2, float abs_cos_at_light);
+inline float area_to_solid_angle(float pdf_area, float dist2, float abs_cos_at_light) {
+  if (pdf_area == 0) return 0.0f;
+  if (abs_cos_at_light == 0) return kInfinity;
+  return pdf_area * dist2 / abs_cos_at_light;
+}
 
 }  // namespace ris
