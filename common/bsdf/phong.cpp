@@ -8,18 +8,6 @@
 
 namespace ris {
 
-float phong_one_minus_cos(const Vec3& wo, const Vec3& wi) {
-  const Vec3 d = wi - reflect_local(wo);
-  return 0.5f * glm::dot(d, d);
-}
-
-float phong_cos_n(const Vec3& wo, const Vec3& wi, float n) {
-  if (wi.z <= 0) return 0.0f;
-  const float t = phong_one_minus_cos(wo, wi);
-  if (t >= 1) return 0.0f;
-  return std::exp(n * std::log1p(-t));
-}
-
 float phong_f(const Vec3& wo, const Vec3& wi, float n) {
   return phong_f_from_cos_n(phong_cos_n(wo, wi, n), n);
 }

@@ -11,16 +11,28 @@
 // (and even for slightly non-unit ones), so exponents of 1e4 to 1e6 stay finite and consistent.
 #pragma once
 
+#include <cmath>
+
+#include "common/bsdf/fresnel.hpp"
 #include "common/math.hpp"
 
 namespace ris {
 
 // 1 - cos(alpha) between wi and the mirror direction of wo.
-float phong_one_minus_cos(const Vec3& wo, const Vec3& wi);
+inline float phong_one_minus_cos(const Vec3& wo, const Vec3& wi) {
+  const Vec3 d = wi - reflect_local(wo);
+  return 0.5f * glm::dot(d, d);
+}
 // cos^n(alpha) for wi.z > 0 and cos(alpha) > 0, else 0: the one transcendental factor that f and
 // the pdf share (a vertex that needs both, as next-event estimation and the lobe mixture do,
-// computes it once; the values are the same bits as phong_f's and phong_pdf_sa's).
-float phong_cos_n(const Vec3& wo, const Vec3& wi, float n);
+// computes it once; the values are the same bits as phong_f's and phong_pdf_sa's). Inline: the
+// BSDF evaluates it at every vertex of a glossy surface.
+inline float phong_cos_n(const Vec3& wo, const Vec3& wi, float n) {
+  if (wi.z <= 0) return 0.0f;
+  const float t = phong_one_minus_cos(wo, wi);
+  if (t >= 1) return 0.0f;
+  return std::exp(n * std::log1p(-t));
+}
 inline float phong_f_from_cos_n(float cos_n, float n) { return (n + 2) * kInv2Pi * cos_n; }
 inline float phong_pdf_sa_from_cos_n(float cos_n, float n) { return (n + 1) * kInv2Pi * cos_n; }
 // f / Ks: (n + 2)/(2 pi) cos^n(alpha) for wi.z > 0 and cos(alpha) > 0, else 0.
