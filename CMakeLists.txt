@@ -19,7 +19,7 @@ option(RIS_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
 option(RIS_TESTS "Build the tests" ON)
 option(RIS_BENCH "Build the benchmarks" ON)
 option(RIS_SIMD "The SSE and AVX kernels (OFF: their scalar references everywhere; ./ris test-scalar)" ON)
-option(RIS_NATIVE "Compile for the building machine's processor (-march=native -ffp-contract=off)" OFF)
+option(RIS_NATIVE "Compile for the building machine's processor (-march=native -ffp-contract=off)" ON)
 
 add_compile_options(-Wall -Wextra)
 if(RIS_WERROR)
@@ -36,9 +36,15 @@ endif()
 if(NOT RIS_SIMD)
   add_compile_definitions(RIS_NO_SIMD=1)
 endif()
-if(RIS_NATIVE)
-  # Every instruction the building processor has (AVX2, FMA, AVX-512 where present) for the
-  # compiler's own code, as SmallVCM is built; the binary then runs only on processors like it.
+include(CheckCXXCompilerFlag)
+check_cxx_compiler_flag("-march=native -ffp-contract=off" RIS_HAVE_MARCH_NATIVE)
+if(RIS_NATIVE AND NOT RIS_HAVE_MARCH_NATIVE)
+  message(STATUS "RIS_NATIVE: the compiler takes no -march=native; building for its default processor")
+endif()
+if(RIS_NATIVE AND RIS_HAVE_MARCH_NATIVE)
+  # On by default: the course is built where it runs. Every instruction the building processor
+  # has (AVX2, FMA, AVX-512 where present) for the compiler's own code, as SmallVCM is built; the
+  # binary then runs only on processors like it (-DRIS_NATIVE=OFF for a portable one).
   # -ffp-contract=off: no a * b + c is contracted into one fused multiply-add, the one way -march
   # could change a float result without -ffast-math, so the images stay the same bytes as the
   # portable build's (the hand-written kernels choose SSE or AVX at run time either way).
