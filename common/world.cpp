@@ -11,7 +11,7 @@
 namespace ris {
 namespace {
 
-constexpr int kKinds = 10;  // the kinds of ShapeRef::Kind
+constexpr int kKinds = 11;  // the kinds of ShapeRef::Kind
 
 int kind_index(ShapeRef::Kind k) { return static_cast<int>(k); }
 
@@ -85,7 +85,7 @@ std::optional<std::vector<Triangle>> polygon_fan(const ScenePolygon& p) {
 
 // Counts of degenerate input, reported once per kind.
 struct Degenerate {
-  int triangles = 0, spheres = 0, discs = 0, boxes = 0, cones = 0, tori = 0, quartics = 0, prisms = 0, planes = 0, normals = 0;
+  int triangles = 0, spheres = 0, discs = 0, boxes = 0, cones = 0, tori = 0, quartics = 0, prisms = 0, lathes = 0, planes = 0, normals = 0;
 };
 
 }  // namespace
@@ -118,7 +118,7 @@ World::World(const Scene& scene, int threads) : scene_(&scene) {
     for (const auto& shape : list) any_no_shadow = any_no_shadow || shape.no_shadow;
   };
   note(scene.spheres), note(scene.triangles), note(scene.boxes), note(scene.discs);
-  note(scene.polygons), note(scene.cones), note(scene.tori), note(scene.quartics), note(scene.prisms);
+  note(scene.polygons), note(scene.cones), note(scene.tori), note(scene.quartics), note(scene.prisms), note(scene.lathes);
   note(scene.planes);
   Degenerate bad;
   // A shape goes into the lists as a ShapePrimitive placed by its motion, its transform, or
@@ -260,6 +260,10 @@ World::World(const Scene& scene, int threads) : scene_(&scene) {
       scene.prisms, ShapeRef::Kind::Prism, "prism",
       [](const Prism& g) { return !g.curve || g.curve->segments.empty() || !(g.height1 < g.height2); },
       &bad.prisms, stays_analytic);
+  add_analytic(
+      scene.lathes, ShapeRef::Kind::Lathe, "lathe",
+      [](const Lathe& g) { return !g.curve || g.curve->segments.empty() || !(g.curve->max_radius > 0.0); },
+      &bad.lathes, stays_analytic);
   std::vector<std::pair<int, ScenePlane>> moving;
   for (size_t i = 0; i < scene.planes.size(); ++i) {
     const ScenePlane& p = scene.planes[i];
@@ -304,6 +308,7 @@ World::World(const Scene& scene, int threads) : scene_(&scene) {
   emitter_index[kind_index(ShapeRef::Kind::Torus)].assign(scene.tori.size(), -1);
   emitter_index[kind_index(ShapeRef::Kind::Quartic)].assign(scene.quartics.size(), -1);
   emitter_index[kind_index(ShapeRef::Kind::Prism)].assign(scene.prisms.size(), -1);
+  emitter_index[kind_index(ShapeRef::Kind::Lathe)].assign(scene.lathes.size(), -1);
   for (size_t e = 0; e < scene.emitters.size(); ++e) {
     ShapeRef r = scene.emitters[e];
     int k = kind_index(r.kind);
@@ -338,6 +343,7 @@ World::World(const Scene& scene, int threads) : scene_(&scene) {
   warn(bad.tori, "tori with a non-positive or non-finite radius left out");
   warn(bad.quartics, "quartic(s) or quadric(s) with a non-finite coefficient left out");
   warn(bad.prisms, "prism(s) without segments or height left out");
+  warn(bad.lathes, "lathe(s) of zero radius left out");
   warn(bad.planes, "plane(s) with a zero or non-finite normal left out");
   warn(bad.normals,
        "triangle(s) with a zero or non-finite mesh normal: shaded with the geometric normal");
@@ -364,6 +370,8 @@ const ShapeBase& shape_base(const Scene& s, ShapeRef ref) {
       return s.quartics[ref.index];
     case ShapeRef::Kind::Prism:
       return s.prisms[ref.index];
+    case ShapeRef::Kind::Lathe:
+      return s.lathes[ref.index];
     case ShapeRef::Kind::Plane:
       break;
   }

@@ -17,6 +17,7 @@
 #include "common/shapes/triangle.hpp"
 #include "common/world.hpp"
 #include "tests/support/scene_error.hpp"
+#include "tests/support/spline_textbook.hpp"
 
 using namespace ris;
 using DVec2 = glm::dvec2;
@@ -218,27 +219,7 @@ TEST_CASE("each spline's segments follow its textbook basis and the ray finds th
     for (int k = 0; k < c.segments; ++k) {
       const CurveSegment& s = p.curve->segments[k];
       for (double w : {0.13, 0.5, 0.77}) {
-        // The textbook point of segment k at w.
-        DVec2 want(0.0);
-        const DVec2* q = nullptr;
-        switch (c.kind) {
-          case SplineKind::Bezier: {
-            q = &c.points[4 * k];
-            DVec2 a = glm::mix(q[0], q[1], w), b = glm::mix(q[1], q[2], w), d = glm::mix(q[2], q[3], w);
-            want = glm::mix(glm::mix(a, b, w), glm::mix(b, d, w), w);
-            break;
-          }
-          case SplineKind::Cubic:
-            q = &c.points[k];
-            want = 0.5 * (2.0 * q[1] + (-q[0] + q[2]) * w + (2.0 * q[0] - 5.0 * q[1] + 4.0 * q[2] - q[3]) * w * w +
-                          (-q[0] + 3.0 * q[1] - 3.0 * q[2] + q[3]) * w * w * w);
-            break;
-          case SplineKind::Quadratic:  // through q1 (w = 0) and q2 (w = 1), tangent (q2 - q0) / 2 at q1
-            q = &c.points[k];
-            want = q[1] + 0.5 * (q[2] - q[0]) * w + 0.5 * (q[0] - 2.0 * q[1] + q[2]) * w * w;
-            break;
-          case SplineKind::Linear: q = &c.points[k]; want = glm::mix(q[0], q[1], w); break;
-        }
+        const DVec2 want = test::textbook_spline_point(c.kind, c.points, k, w);
         CHECK(glm::length(s.at(w) - want) < 1e-12);
         const DVec2 t = s.tangent(w);
         const DVec2 n = s.outward * glm::normalize(DVec2(t.y, -t.x));

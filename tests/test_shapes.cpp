@@ -104,7 +104,8 @@ ShapeSample sample_shape(const Shape& s, Vec2 u) {
         if constexpr (std::is_same_v<T, Triangle>)
           return sample_triangle_area(shape, u);
         else if constexpr (std::is_same_v<T, Cone> || std::is_same_v<T, Plane> || std::is_same_v<T, Torus> ||
-                           std::is_same_v<T, Quartic> || std::is_same_v<T, Prism>)
+                           std::is_same_v<T, Quartic> || std::is_same_v<T, Prism> ||
+                           std::is_same_v<T, Lathe>)
           throw std::logic_error("cones, tori and planes are not sampled (they never emit)");
         else
           return shape.sample_area(u);

@@ -54,6 +54,8 @@ bool shape_hit(const Scene& s, ShapeRef ref, const Ray& ray, Hit* hit) {
       return placed(s.quartics[ref.index].geom, s.quartics[ref.index]);
     case ShapeRef::Kind::Prism:
       return placed(s.prisms[ref.index].geom, s.prisms[ref.index]);
+    case ShapeRef::Kind::Lathe:
+      return placed(s.lathes[ref.index].geom, s.lathes[ref.index]);
     case ShapeRef::Kind::Plane:
       break;
   }

@@ -275,11 +275,12 @@ bool Bvh::intersect_primitive(uint32_t s, const Ray& ray, float tmax, Hit& hit) 
   const ShapePrimitive& prim = shapes_[s];
   if (!prim.clip) return intersect_placed(s, ray, tmax, hit);
   // A CSG operand's surface (common/shapes/csg.hpp): a hit outside its region is passed, and the
-  // ray goes on from just beyond it (offset robustly, in the ray's direction) to the next hit. A
-  // convex leaf has two hits at most, a plane one.
+  // ray goes on from just beyond it (offset robustly, in the ray's direction) to the next hit, as
+  // many times as the leaf can meet a ray (max_ray_hits: a convex leaf two, a plane one).
   Ray r = ray;
   const double dd = glm::dot(DVec3(ray.dir), DVec3(ray.dir));
-  for (int k = 0; k < 3; ++k) {
+  const int hits = max_ray_hits(prim.shape) + 1;
+  for (int k = 0; k < hits; ++k) {
     const float t0 = static_cast<float>(glm::dot(DVec3(r.origin) - DVec3(ray.origin), DVec3(ray.dir)) / dd);
     Hit h;
     if (!intersect_placed(s, r, tmax - t0, h)) return false;

@@ -20,6 +20,7 @@ const char* kind_name(ShapeRef::Kind k) {
     case ShapeRef::Kind::Torus: return "torus";
     case ShapeRef::Kind::Quartic: return "quartic";
     case ShapeRef::Kind::Prism: return "prism";
+    case ShapeRef::Kind::Lathe: return "lathe";
   }
   return "shape";
 }
@@ -42,6 +43,7 @@ const ShapeBase& base_of(const Scene& scene, const ShapeRef& ref) {
     case ShapeRef::Kind::Torus: return scene.tori.at(i);
     case ShapeRef::Kind::Quartic: return scene.quartics.at(i);
     case ShapeRef::Kind::Prism: return scene.prisms.at(i);
+    case ShapeRef::Kind::Lathe: return scene.lathes.at(i);
   }
   throw std::invalid_argument("unknown emitter kind");
 }
@@ -201,6 +203,7 @@ Lights::Lights(const Scene& scene, LightSamplingMode mode, LightSelection select
       case ShapeRef::Kind::Torus: unsupported(ref, "a torus does not emit");
       case ShapeRef::Kind::Quartic: unsupported(ref, "a quartic does not emit");
       case ShapeRef::Kind::Prism: unsupported(ref, "a prism does not emit");
+      case ShapeRef::Kind::Lathe: unsupported(ref, "a lathe does not emit");
       case ShapeRef::Kind::Plane: break;
     }
     size_t before = lights_.size();

@@ -52,6 +52,10 @@ std::optional<Solid> Flattener::solid_of(const NodePtr& n, Chain chain) const {
       leaf(Solid::Kind::Prism);
       s.prism = *n->prism;
       break;
+    case Node::Kind::Lathe:
+      leaf(Solid::Kind::Lathe);
+      s.lathe = *n->lathe;
+      break;
     case Node::Kind::Plane:
       leaf(Solid::Kind::Plane);
       s.plane = Plane{f3(glm::normalize(n->points[0])), narrow(n->a, "the plane offset")};
@@ -71,7 +75,7 @@ std::optional<Solid> Flattener::solid_of(const NodePtr& n, Chain chain) const {
     default:
       throw SceneError(n->pos, "a " + n->keyword +
                                    " has no inside: it cannot be an operand of intersection, difference or merge "
-                                   "(sphere, box, cylinder, cone, torus, quartic, quadric, prism, plane and CSG of them can)");
+                                   "(sphere, box, cylinder, cone, torus, quartic, quadric, prism, lathe, plane and CSG of them can)");
   }
   return s;
 }

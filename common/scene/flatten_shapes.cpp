@@ -180,6 +180,22 @@ void Flattener::shape(const Node& n, const Chain& chain, int material, bool no_s
       s_.prisms.push_back(p);
       return;
     }
+    case Node::Kind::Lathe: {
+      if (s_.materials[material].is_emitter())
+        throw SceneError(n.pos, "an emitting lathe is outside the ris subset (no light sampling for it)");
+      DMat4 m;
+      SceneLathe l;
+      static_cast<ShapeBase&>(l) = base;
+      l.geom = *n.lathe;
+      if (moves(chain, identity, m))
+        l.motion = chain_motion(chain);
+      else
+        l.set_xform(xform_of(m));
+      const Aabb b = l.geom.bounds();
+      record(m, DVec3(b.lo), DVec3(b.hi));
+      s_.lathes.push_back(l);
+      return;
+    }
     case Node::Kind::Quartic: {
       if (s_.materials[material].is_emitter())
         throw SceneError(n.pos, "an emitting " + n.keyword + " is outside the ris subset (no light sampling for it)");

@@ -32,7 +32,6 @@ const char* unsupported_object(const std::string& w) {
       {"parametric", "parametric surfaces are outside the ris subset"},
       {"blob", "blobs are outside the ris subset"},
       {"height_field", "height fields are outside the ris subset"},
-      {"lathe", "lathe is outside the ris subset"},
       {"sor", "sor is outside the ris subset"},
       {"sphere_sweep", "sphere_sweep is outside the ris subset"},
       {"cubic", "cubic is outside the ris subset"},
@@ -471,6 +470,8 @@ NodePtr Parser::parse_object() {
     parse_quartic_body(*n, w);
   } else if (w == "prism") {
     parse_prism_body(*n);
+  } else if (w == "lathe") {
+    parse_lathe_body(*n);
   } else if (w == "superellipsoid") {
     parse_superellipsoid_body(*n);
   } else if (w == "triangle" || w == "smooth_triangle") {

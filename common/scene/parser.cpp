@@ -17,7 +17,7 @@ namespace ris::sdl {
 namespace {
 const std::set<std::string>& object_keywords() {
   static const std::set<std::string> k = {"sphere", "box", "plane", "disc", "triangle", "smooth_triangle",
-                                          "polygon", "mesh", "mesh2", "union", "object", "light_source", "text", "cylinder", "cone", "torus", "quartic", "quadric", "prism", "superellipsoid",
+                                          "polygon", "mesh", "mesh2", "union", "object", "light_source", "text", "cylinder", "cone", "torus", "quartic", "quadric", "prism", "lathe", "superellipsoid",
                                           "intersection", "difference", "merge"};
   return k;
 }

@@ -291,6 +291,7 @@ class Parser {
   NodePtr parse_skipped_text(const Token& kw);
   void parse_torus_body(Node& n);  // parse_torus.cpp
   void parse_prism_body(Node& n);  // parse_prism.cpp
+  void parse_lathe_body(Node& n);  // parse_lathe.cpp
   void parse_quartic_body(Node& n, const std::string& keyword);  // parse_quartic.cpp
   void parse_superellipsoid_body(Node& n);  // parse_superellipsoid.cpp
   bool parse_modifier(Node& n);  // false if the next token is not an object modifier

@@ -50,6 +50,7 @@ void for_each_shape(const Scene& s, const std::function<void(const DBox&, bool)>
   visit(s.tori);
   visit(s.quartics);
   visit(s.prisms);
+  visit(s.lathes);
   visit(s.polygons);
 }
 

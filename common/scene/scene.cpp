@@ -114,6 +114,7 @@ Effects analyse_effects(const Scene& s) {
   any_motion(s.tori);
   any_motion(s.quartics);
   any_motion(s.prisms);
+  any_motion(s.lathes);
   any_motion(s.polygons);
   any_motion(s.planes);
   e.environment = max_component(s.environment) > 0.0f;
@@ -135,6 +136,7 @@ Effects analyse_effects(const Scene& s) {
   scan_materials(s, s.tori, e);
   scan_materials(s, s.quartics, e);
   scan_materials(s, s.prisms, e);
+  scan_materials(s, s.lathes, e);
   scan_materials(s, s.polygons, e);
   scan_materials(s, s.planes, e);
   return e;

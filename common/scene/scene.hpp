@@ -108,6 +108,10 @@ struct SceneQuartic : ShapeBase {
 struct ScenePrism : ShapeBase {
   Prism geom;
 };
+// POV-Ray lathe (common/shapes/lathe.hpp), in its own space, never an emitter.
+struct SceneLathe : ShapeBase {
+  Lathe geom;
+};
 // POV-Ray polygon: loops in one plane, filled by the even-odd rule (geom), and the loops as parsed.
 struct ScenePolygon : ShapeBase {
   Polygon geom;
@@ -173,7 +177,7 @@ struct ScenePointLight {
 
 // Which kind of shape, and which one: how a list of emitters points into the shape lists.
 struct ShapeRef {
-  enum class Kind { Sphere, Triangle, Box, Disc, Polygon, Cone, Torus, Quartic, Prism, Plane };  // Plane last (Lights)
+  enum class Kind { Sphere, Triangle, Box, Disc, Polygon, Cone, Torus, Quartic, Prism, Lathe, Plane };  // Plane last (Lights)
   Kind kind = Kind::Sphere;
   int index = 0;
 };
@@ -207,6 +211,7 @@ struct Scene {
   std::vector<SceneTorus> tori;
   std::vector<SceneQuartic> quartics;
   std::vector<ScenePrism> prisms;
+  std::vector<SceneLathe> lathes;
   std::vector<ScenePlane> planes;
   // Object to world at shutter time t in [0, 1], re-evaluating the SDL expressions with clock = t
   // (ris::Motion of common/shapes/primitive.hpp). It may throw SceneError if an expression fails

@@ -19,6 +19,7 @@
 
 namespace ris {
 struct Prism;  // common/shapes/prism.hpp
+struct Lathe;  // common/shapes/lathe.hpp
 }  // namespace ris
 
 namespace ris::sdl {
@@ -132,7 +133,7 @@ using NodePtr = std::shared_ptr<const Node>;
 
 struct Node {
   enum class Kind {
-    Sphere, Box, Plane, Disc, Triangle, SmoothTriangle, Polygon, Mesh, Cone, Torus, Quartic, Prism,  // shapes (Cone: cone, cylinder)
+    Sphere, Box, Plane, Disc, Triangle, SmoothTriangle, Polygon, Mesh, Cone, Torus, Quartic, Prism, Lathe,  // shapes (Cone: cone, cylinder)
     Union, Reference, Light,                                             // structure
     Intersection, Difference, Merge,                                     // CSG (common/shapes/csg.hpp)
     RectLight, SphereLight, PointLight,                                  // ris.inc, native
@@ -147,6 +148,7 @@ struct Node {
                                // RectLight centre, edge1, edge2; SphereLight centre; PointLight position
   std::vector<double> coefficients;  // quartic, quadric: the 35 in POV-Ray's order
   std::shared_ptr<const Prism> prism;  // prism: its curve, heights and sweep (parse_prism.cpp)
+  std::shared_ptr<const Lathe> lathe;  // lathe: its curve (parse_lathe.cpp)
   std::vector<DVec3> normals;  // smooth_triangle normals; mesh normals
   double a = 0.0, b = 0.0;     // plane offset; disc radius, hole radius; SphereLight radius;
                                // cone base and cap radius (points: base, cap); torus major, minor radius

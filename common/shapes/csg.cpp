@@ -64,6 +64,9 @@ bool Solid::inside(const DVec3& p) const {
     case Kind::Prism:
       in = prism.inside(DVec3(world_to_object * glm::dvec4(p, 1.0)));
       break;
+    case Kind::Lathe:
+      in = lathe.inside(DVec3(world_to_object * glm::dvec4(p, 1.0)));
+      break;
     case Kind::Plane: {
       const DVec3 q(world_to_object * glm::dvec4(p, 1.0));
       in = glm::dot(q, DVec3(plane.n)) <= double(plane.distance);
@@ -92,6 +95,7 @@ Aabb Solid::bounds() const {
     case Kind::Cone: return placed(cone.bounds(), object_to_world);
     case Kind::Torus: return placed(torus.bounds(), object_to_world);
     case Kind::Prism: return placed(prism.bounds(), object_to_world);
+    case Kind::Lathe: return placed(lathe.bounds(), object_to_world);
     case Kind::Plane:
     case Kind::Quartic: return infinite_box();
     case Kind::Union: {

@@ -7,7 +7,7 @@
 //                         surfaces inside it).
 // Every leaf surface stays a primitive of its own (its material, its bounds cut by the region it
 // must lie in), and a hit the clip rejects continues along the ray to the leaf's next hit. Only
-// solids have an inside: sphere, box, cone/cylinder, torus, quartic, prism, plane (the half-space behind its normal) and
+// solids have an inside: sphere, box, cone/cylinder, torus, quartic, prism, lathe, plane (the half-space behind its normal) and
 // CSG of them, each possibly `inverse`; a mesh, triangle, disc or polygon cannot be an operand
 // whose inside is asked (the loader refuses it, FILE:LINE:COL).
 #pragma once
@@ -19,6 +19,7 @@
 #include "common/shapes/bounds.hpp"
 #include "common/shapes/box.hpp"
 #include "common/shapes/cone.hpp"
+#include "common/shapes/lathe.hpp"
 #include "common/shapes/plane.hpp"
 #include "common/shapes/sphere.hpp"
 #include "common/shapes/prism.hpp"
@@ -30,7 +31,7 @@ namespace ris {
 // A region of space for inside tests: a leaf solid in its own space (world_to_object maps a world
 // point there), or the union, intersection or difference (first minus the rest) of children.
 struct Solid {
-  enum class Kind { Sphere, Box, Cone, Plane, Torus, Quartic, Prism, Union, Intersection, Difference };
+  enum class Kind { Sphere, Box, Cone, Plane, Torus, Quartic, Prism, Lathe, Union, Intersection, Difference };
   Kind kind = Kind::Intersection;
   bool inverse = false;  // the complement
   glm::dmat4 world_to_object{1.0};
@@ -42,6 +43,7 @@ struct Solid {
   Torus torus;
   Quartic quartic;
   Prism prism;
+  Lathe lathe;
   std::vector<Solid> children;
 
   // Whether the world point p is inside (the boundary counts as inside, as in POV-Ray).

@@ -27,6 +27,22 @@ Aabb shape_bounds(const Shape& s) {
   return std::visit([](const auto& shape) { return shape.bounds(); }, s);
 }
 
+int max_ray_hits(const Shape& s) {
+  return std::visit(
+      [](const auto& shape) -> int {
+        using T = std::decay_t<decltype(shape)>;
+        if constexpr (std::is_same_v<T, Torus> || std::is_same_v<T, Quartic>)
+          return 4;
+        else if constexpr (std::is_same_v<T, Prism>)
+          return 2 + 3 * int(shape.curve->segments.size());
+        else if constexpr (std::is_same_v<T, Lathe>)
+          return 6 * int(shape.curve->segments.size());
+        else
+          return 2;
+      },
+      s);
+}
+
 bool intersect_shape(const Shape& s, const Ray& ray, float tmax, Hit& hit) {
   return std::visit(
       [&](const auto& shape) -> bool {

@@ -20,6 +20,7 @@
 #include "common/shapes/csg.hpp"
 #include "common/shapes/disc.hpp"
 #include "common/shapes/hit.hpp"
+#include "common/shapes/lathe.hpp"
 #include "common/shapes/plane.hpp"
 #include "common/shapes/polygon.hpp"
 #include "common/shapes/prism.hpp"
@@ -34,7 +35,7 @@
 
 namespace ris {
 
-using Shape = std::variant<Sphere, Disc, Box, Polygon, Triangle, Cone, Plane, Torus, Quartic, Prism>;
+using Shape = std::variant<Sphere, Disc, Box, Polygon, Triangle, Cone, Plane, Torus, Quartic, Prism, Lathe>;
 // Object to world at a time in the shutter interval [0, 1] (supplied by the scene).
 using Motion = std::function<Mat4(float time)>;
 
@@ -54,6 +55,9 @@ struct ShapePrimitive {
 // The object-space parts every shape answers.
 Aabb shape_bounds(const Shape& s);
 bool intersect_shape(const Shape& s, const Ray& ray, float tmax, Hit& hit);
+// How many times a ray can meet the shape's surface: 2 for a convex one, 4 for a torus or
+// quartic, per segment the roots of a prism's cubic (and its two caps) or of a lathe's sextic.
+int max_ray_hits(const Shape& s);
 
 // The hit of a ray with a shape placed by object_to_world (world_to_object is its inverse): the ray
 // goes to object space in double, the hit comes back with its error bound propagated (pbrt-v3

@@ -5,6 +5,7 @@
 #include <limits>
 #include <stdexcept>
 
+#include "common/shapes/box_entry.hpp"
 #include "common/shapes/offset.hpp"
 #include "common/shapes/poly_roots.hpp"
 
@@ -19,104 +20,6 @@ constexpr double kSamePoint = 1e-10;
 
 bool same_point(const DVec2& a, const DVec2& b) {
   return std::abs(a.x - b.x) < kSamePoint && std::abs(a.y - b.y) < kSamePoint;
-}
-
-// The polynomial of one coordinate (0: x, 1: z) of a segment, ascending.
-void coordinate(const CurveSegment& s, int axis, double out[4]) {
-  for (int k = 0; k < 4; ++k) out[k] = s.c[k][axis];
-}
-
-// The segment's bounding rectangle: its ends and the extremes where a coordinate's derivative
-// vanishes inside (0, 1).
-void segment_bounds(const CurveSegment& s, DVec2& lo, DVec2& hi) {
-  lo = glm::min(s.start, s.end);
-  hi = glm::max(s.start, s.end);
-  for (int axis = 0; axis < 2; ++axis) {
-    const double d[3] = {s.c[1][axis], 2.0 * s.c[2][axis], 3.0 * s.c[3][axis]};
-    double w[kMaxPolyDegree];
-    const int n = poly_roots(d, 2, 0.0, 1.0, w);
-    for (int i = 0; i < n; ++i) {
-      const double v = s.at(w[i])[axis];
-      lo[axis] = std::min(lo[axis], v);
-      hi[axis] = std::max(hi[axis], v);
-    }
-  }
-}
-
-// Crossings of the ray from q along +x with segments [begin, end): the segment is cut where its
-// z is extreme, and a piece crosses q's line when "z < q.z" differs at its two ends (the ends of
-// a segment taken from the points themselves, so two segments agree at the point they share and
-// a touching curve counts twice or not at all).
-int crossings(const std::vector<CurveSegment>& segs, size_t begin, size_t end, const DVec2& q) {
-  int count = 0;
-  for (size_t k = begin; k < end; ++k) {
-    const CurveSegment& s = segs[k];
-    if (q.y < s.lo.y || q.y > s.hi.y || q.x > s.hi.x) continue;  // q's ray misses its rectangle
-    double cz[4];
-    coordinate(s, 1, cz);
-    const double dz[3] = {cz[1], 2.0 * cz[2], 3.0 * cz[3]};
-    double ends[kMaxPolyDegree + 2], crit[kMaxPolyDegree];
-    const int n_crit = poly_roots(dz, 2, 0.0, 1.0, crit);
-    int n = 0;
-    ends[n++] = 0.0;
-    for (int i = 0; i < n_crit; ++i)
-      if (crit[i] > ends[n - 1] && crit[i] < 1.0) ends[n++] = crit[i];
-    ends[n++] = 1.0;
-    auto z_at = [&](int i) { return i == 0 ? s.start.y : i == n - 1 ? s.end.y : s.at(ends[i]).y; };
-    for (int i = 0; i + 1 < n; ++i) {
-      if ((z_at(i) < q.y) == (z_at(i + 1) < q.y)) continue;
-      double shifted[4] = {cz[0] - q.y, cz[1], cz[2], cz[3]};
-      double w[kMaxPolyDegree];
-      const int r = poly_roots(shifted, 3, ends[i], ends[i + 1], w);
-      const double wc = r > 0 ? w[0] : (std::abs(z_at(i) - q.y) < std::abs(z_at(i + 1) - q.y) ? ends[i]
-                                                                                             : ends[i + 1]);
-      const double x = wc == 0.0 ? s.start.x : wc == 1.0 ? s.end.x : s.at(wc).x;
-      if (x >= q.x) ++count;
-    }
-  }
-  return count;
-}
-
-// Twice the signed area of segments [begin, end) (Green: the integral of x z' - z x' dw; the
-// integrand has degree 5, so 3-point Gauss-Legendre is exact).
-double twice_area(const std::vector<CurveSegment>& segs, size_t begin, size_t end) {
-  const double g = std::sqrt(0.6);
-  const double nodes[3] = {0.5 - 0.5 * g, 0.5, 0.5 + 0.5 * g}, weights[3] = {5.0 / 18, 8.0 / 18, 5.0 / 18};
-  double a = 0.0;
-  for (size_t k = begin; k < end; ++k)
-    for (int i = 0; i < 3; ++i) {
-      const DVec2 f = segs[k].at(nodes[i]), t = segs[k].tangent(nodes[i]);
-      a += weights[i] * (f.x * t.y - f.y * t.x);
-    }
-  return a;
-}
-
-CurveSegment segment(SplineKind kind, const std::vector<DVec2>& p, size_t i) {
-  CurveSegment s;
-  switch (kind) {
-    case SplineKind::Linear:
-      s.c[0] = p[i], s.c[1] = p[i + 1] - p[i], s.c[2] = s.c[3] = DVec2(0.0);
-      s.start = p[i], s.end = p[i + 1];
-      break;
-    case SplineKind::Quadratic:
-      s.c[0] = p[i + 1], s.c[1] = -0.5 * p[i] + 0.5 * p[i + 2];
-      s.c[2] = 0.5 * p[i] - p[i + 1] + 0.5 * p[i + 2], s.c[3] = DVec2(0.0);
-      s.start = p[i + 1], s.end = p[i + 2];
-      break;
-    case SplineKind::Cubic:  // Catmull-Rom through p[i+1], p[i+2]
-      s.c[0] = p[i + 1], s.c[1] = -0.5 * p[i] + 0.5 * p[i + 2];
-      s.c[2] = p[i] - 2.5 * p[i + 1] + 2.0 * p[i + 2] - 0.5 * p[i + 3];
-      s.c[3] = -0.5 * p[i] + 1.5 * p[i + 1] - 1.5 * p[i + 2] + 0.5 * p[i + 3];
-      s.start = p[i + 1], s.end = p[i + 2];
-      break;
-    case SplineKind::Bezier:  // Bernstein
-      s.c[0] = p[i], s.c[1] = 3.0 * (p[i + 1] - p[i]);
-      s.c[2] = 3.0 * p[i + 2] - 6.0 * p[i + 1] + 3.0 * p[i];
-      s.c[3] = p[i + 3] - 3.0 * p[i + 2] + 3.0 * p[i + 1] - p[i];
-      s.start = p[i], s.end = p[i + 3];
-      break;
-  }
-  return s;
 }
 
 // Whether POV-Ray's parser finds the points closed (Parse_Prism): for linear, quadratic and
@@ -181,7 +84,7 @@ PrismCurve prism_curve(SplineKind kind, const std::vector<DVec2>& points) {
   for (size_t i = 0; i + 1 < n; ++i) {
     if (i + needs >= n)
       throw std::invalid_argument("too few points in the prism: a loop is not closed or control points are missing");
-    curve.segments.push_back(segment(kind, p, i));
+    curve.segments.push_back(spline_segment(kind, p, i));
     bool closes = false;
     switch (kind) {
       case SplineKind::Linear:
@@ -219,7 +122,7 @@ PrismCurve prism_curve(SplineKind kind, const std::vector<DVec2>& points) {
   curve.lo = DVec2(std::numeric_limits<double>::infinity());
   curve.hi = -curve.lo;
   for (CurveSegment& s : segs) {
-    segment_bounds(s, s.lo, s.hi);
+    s.set_bounds();
     curve.lo = glm::min(curve.lo, s.lo);
     curve.hi = glm::max(curve.hi, s.hi);
   }
@@ -261,30 +164,12 @@ bool Prism::inside(const DVec3& p) const {
 }
 
 bool Prism::intersect(const Ray& ray, float tmax, Hit& hit) const {
-  const DVec3 dir(ray.dir);
-  const double len = glm::length(dir);
-  if (!(len > 0.0)) return false;
-  const DVec3 d = dir / len;  // unit: t = s / len
-  DVec3 o(ray.origin);
   // The bounding box first: the origin moves to where the ray enters it, so a far origin does not
   // cost the polynomials' digits.
-  const Aabb box = bounds();
-  double s_in = 0.0, s_out = std::numeric_limits<double>::infinity();
-  for (int a = 0; a < 3; ++a) {
-    const double inv = 1.0 / d[a];
-    double s0 = (double(box.lo[a]) - o[a]) * inv, s1 = (double(box.hi[a]) - o[a]) * inv;
-    if (s0 > s1) std::swap(s0, s1);
-    if (std::isnan(s0) || std::isnan(s1)) {  // parallel to the slab: inside it or not
-      if (o[a] < box.lo[a] || o[a] > box.hi[a]) return false;
-      continue;
-    }
-    s_in = std::max(s_in, s0);
-    s_out = std::min(s_out, s1);
-  }
-  if (!(s_in <= s_out)) return false;
-  const double shift = s_in;
-  o += shift * d;
-  const double s_max = std::min(s_out - shift, double(tmax) * len - shift) * (1.0 + 1e-9);
+  BoxedRay boxed;
+  if (!enter_box(ray, tmax, bounds(), boxed)) return false;
+  const DVec3 o = boxed.o, d = boxed.d;
+  const double len = boxed.len, shift = boxed.shift, s_max = boxed.s_max;
 
   double best = std::numeric_limits<double>::infinity();
   DVec3 best_p(0.0), best_n(0.0), best_err(0.0);

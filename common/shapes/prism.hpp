@@ -20,22 +20,9 @@
 #include "common/ray.hpp"
 #include "common/shapes/bounds.hpp"
 #include "common/shapes/hit.hpp"
+#include "common/shapes/spline_curve.hpp"
 
 namespace ris {
-
-enum class SplineKind { Linear, Quadratic, Cubic, Bezier };
-
-// One segment of the curve: f(w) = c[0] + c[1] w + c[2] w^2 + c[3] w^3 in the (x, z) plane,
-// running from `start` (f(0)) to `end` (f(1)) as the points gave them, and the sign that turns
-// (f'_z, -f'_x) outward.
-struct CurveSegment {
-  glm::dvec2 c[4];
-  glm::dvec2 start, end;
-  glm::dvec2 lo, hi;  // the segment's bounding rectangle
-  double outward = 1.0;
-  glm::dvec2 at(double w) const { return ((c[3] * w + c[2]) * w + c[1]) * w + c[0]; }
-  glm::dvec2 tangent(double w) const { return (3.0 * c[3] * w + 2.0 * c[2]) * w + c[1]; }
-};
 
 // The closed curve of a prism (its sub-prisms' loops together) and its bounding rectangle.
 struct PrismCurve {

@@ -102,7 +102,7 @@ int main(int argc, char** argv) {
       o << (i ? ", " : "") << json_string(s.object_counts[i].first) << ": " << s.object_counts[i].second;
     o << "},\n  \"shapes\": {\"spheres\": " << s.spheres.size() << ", \"triangles\": " << s.triangles.size()
       << ", \"boxes\": " << s.boxes.size() << ", \"discs\": " << s.discs.size() << ", \"polygons\": "
-      << s.polygons.size() << ", \"cones\": " << s.cones.size() << ", \"tori\": " << s.tori.size() << ", \"quartics\": " << s.quartics.size() << ", \"prisms\": " << s.prisms.size() << ", \"planes\": " << s.planes.size() << ", \"moving\": " << s.motions.size() << "},\n";
+      << s.polygons.size() << ", \"cones\": " << s.cones.size() << ", \"tori\": " << s.tori.size() << ", \"quartics\": " << s.quartics.size() << ", \"prisms\": " << s.prisms.size() << ", \"lathes\": " << s.lathes.size() << ", \"planes\": " << s.planes.size() << ", \"moving\": " << s.motions.size() << "},\n";
     o << "  \"triangles\": " << s.triangles.size() << ",\n  \"materials\": [";
     for (size_t i = 0; i < s.materials.size(); ++i) o << (i ? ",\n    " : "\n    ") << material_json(s.materials[i]);
     o << "\n  ],\n";
@@ -123,7 +123,7 @@ int main(int argc, char** argv) {
     for (const auto& [k, n] : s.object_counts) o << " " << k << "=" << n;
     o << "\nshapes: " << s.spheres.size() << " spheres, " << s.triangles.size() << " triangles, " << s.boxes.size()
       << " boxes, " << s.discs.size() << " discs, " << s.polygons.size() << " polygons, " << s.cones.size()
-      << " cones, " << s.tori.size() << " tori, " << s.quartics.size() << " quartics, " << s.prisms.size() << " prisms, " << s.planes.size()
+      << " cones, " << s.tori.size() << " tori, " << s.quartics.size() << " quartics, " << s.prisms.size() << " prisms, " << s.lathes.size() << " lathes, " << s.planes.size()
       << " planes (" << s.motions.size() << " moving)\n";
     o << "materials: " << s.materials.size() << "\nlights: " << s.pov_lights.size() << " light_source, "
       << s.area_lights.size() << " area (RectLight/SphereLight), " << s.point_lights.size() << " PointLight, "
