@@ -5,7 +5,7 @@
 #include <limits>
 #include <stdexcept>
 
-#include "common/shapes/box_entry.hpp"
+#include "common/shapes/boxed_ray.hpp"
 #include "common/shapes/offset.hpp"
 #include "common/shapes/poly_roots.hpp"
 
@@ -101,8 +101,7 @@ bool Lathe::intersect(const Ray& ray, float tmax, Hit& hit) const {
   const DVec3 o = boxed.o, d = boxed.d;
   const double len = boxed.len, shift = boxed.shift, s_max = boxed.s_max;
 
-  double best = std::numeric_limits<double>::infinity();
-  DVec3 best_p(0.0), best_n(0.0), best_err(0.0);
+  NearestHit best;
   // The ray's terms: r = d_x^2 + d_z^2, m = d_x o_x + d_z o_z, rho2 = o_x^2 + o_z^2 (and bounds on
   // their magnitudes for the coefficients' error).
   const double r = d.x * d.x + d.z * d.z, m = d.x * o.x + d.z * o.z, rho2 = o.x * o.x + o.z * o.z;
@@ -164,7 +163,7 @@ bool Lathe::intersect(const Ray& ray, float tmax, Hit& hit) const {
     for (int i = 0; i < found; ++i) {
       const double w = ws[i], s = ss[i];
       const float tf = static_cast<float>((shift + s) / len);
-      if (!std::isfinite(s) || !(s <= s_max) || !(tf > 0.0f) || !(tf < tmax) || !(s < best)) continue;
+      if (!std::isfinite(s) || !(s <= s_max) || !(tf > 0.0f) || !(tf < tmax) || !(s < best.s)) continue;
       const DVec2 f = seg.at(w), t = seg.tangent(w);
       // On the surface: the ray's point at s moved to the radius |f_x(w)| and the height f_y(w).
       const DVec2 q(o.x + s * d.x, o.z + s * d.z);
@@ -175,20 +174,13 @@ bool Lathe::intersect(const Ray& ray, float tmax, Hit& hit) const {
       DVec2 n2(t.y, -t.x);
       if (!(glm::dot(n2, n2) > 0.0)) n2 = DVec2(seg.end.y - seg.start.y, seg.start.x - seg.end.x);
       n2 *= seg.outward;
-      best = s;
-      best_p = DVec3(radius * u.x, f.y, radius * u.y);
-      best_n = DVec3(side * n2.x * u.x, n2.y, side * n2.x * u.y);
       const double e_xz = fe.x + 8.0 * kEps * (std::abs(o.x) + std::abs(o.z) + std::abs(s) * (std::abs(d.x) + std::abs(d.z)));
-      best_err = DVec3(e_xz, fe.y, e_xz);
+      best = NearestHit{s, DVec3(radius * u.x, f.y, radius * u.y), DVec3(side * n2.x * u.x, n2.y, side * n2.x * u.y),
+                        DVec3(e_xz, fe.y, e_xz)};
     }
   }
-  if (!(best < std::numeric_limits<double>::infinity()) || !(glm::dot(best_n, best_n) > 0.0)) return false;
-  hit.t = static_cast<float>((shift + best) / len);
-  hit.p = Vec3(best_p);
-  hit.p_error = Vec3(best_err) + gamma_bound(1) * glm::abs(hit.p);
-  hit.ng = Vec3(glm::normalize(best_n));
-  hit.uv = Vec2(0.0f);
-  hit.time = ray.time;
+  if (!best.found() || !(glm::dot(best.n, best.n) > 0.0)) return false;
+  best.write(boxed, ray, hit);
   return true;
 }
 

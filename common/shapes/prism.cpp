@@ -5,7 +5,7 @@
 #include <limits>
 #include <stdexcept>
 
-#include "common/shapes/box_entry.hpp"
+#include "common/shapes/boxed_ray.hpp"
 #include "common/shapes/offset.hpp"
 #include "common/shapes/poly_roots.hpp"
 
@@ -171,12 +171,11 @@ bool Prism::intersect(const Ray& ray, float tmax, Hit& hit) const {
   const DVec3 o = boxed.o, d = boxed.d;
   const double len = boxed.len, shift = boxed.shift, s_max = boxed.s_max;
 
-  double best = std::numeric_limits<double>::infinity();
-  DVec3 best_p(0.0), best_n(0.0), best_err(0.0);
+  NearestHit best;
   auto consider = [&](double s, const DVec3& p, const DVec3& n, const DVec3& err) {
     const float tf = static_cast<float>((shift + s) / len);
-    if (!(tf > 0.0f) || !(tf < tmax) || !(s < best)) return;
-    best = s, best_p = p, best_n = n, best_err = err;
+    if (!(tf > 0.0f) || !(tf < tmax) || !(s < best.s)) return;
+    best = NearestHit{s, p, n, err};
   };
   constexpr double eps = std::numeric_limits<double>::epsilon();
 
@@ -253,13 +252,8 @@ bool Prism::intersect(const Ray& ray, float tmax, Hit& hit) const {
       }
     }
   }
-  if (!(best < std::numeric_limits<double>::infinity())) return false;
-  hit.t = static_cast<float>((shift + best) / len);
-  hit.p = Vec3(best_p);
-  hit.p_error = Vec3(best_err) + gamma_bound(1) * glm::abs(hit.p);
-  hit.ng = Vec3(glm::normalize(best_n));
-  hit.uv = Vec2(0.0f);
-  hit.time = ray.time;
+  if (!best.found()) return false;
+  best.write(boxed, ray, hit);
   return true;
 }
 

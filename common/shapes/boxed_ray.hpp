@@ -1,6 +1,6 @@
-// box_entry: a ray in double for a shape whose ray equation is a polynomial (prism, lathe), its
+// boxed_ray: a ray in double for a shape whose ray equation is a polynomial (prism, lathe), its
 // origin moved to where it enters the shape's bounding box, so that a far origin does not cost the
-// polynomial's digits.
+// polynomial's digits; and the nearest hit found along it.
 #pragma once
 
 #include <algorithm>
@@ -10,6 +10,8 @@
 #include "common/math.hpp"
 #include "common/ray.hpp"
 #include "common/shapes/bounds.hpp"
+#include "common/shapes/hit.hpp"
+#include "common/shapes/offset.hpp"
 
 namespace ris {
 
@@ -47,5 +49,24 @@ inline bool enter_box(const Ray& ray, float tmax, const Aabb& box, BoxedRay& out
   out.s_max = std::min(s_out - s_in, double(tmax) * out.len - s_in) * (1.0 + 1e-9);
   return true;
 }
+
+// The nearest hit so far along a BoxedRay: its s, the point on the surface, the normal (any
+// length) and the point's error bound.
+struct NearestHit {
+  double s = std::numeric_limits<double>::infinity();
+  DVec3 p{0.0}, n{0.0}, err{0.0};
+
+  bool found() const { return s < std::numeric_limits<double>::infinity(); }
+  // The hit in the ray's terms: t, the point rounded to float (its error bound grown by that
+  // rounding), the unit normal, uv = (0, 0).
+  void write(const BoxedRay& boxed, const Ray& ray, Hit& hit) const {
+    hit.t = static_cast<float>((boxed.shift + s) / boxed.len);
+    hit.p = Vec3(p);
+    hit.p_error = Vec3(err) + gamma_bound(1) * glm::abs(hit.p);
+    hit.ng = Vec3(glm::normalize(n));
+    hit.uv = Vec2(0.0f);
+    hit.time = ray.time;
+  }
+};
 
 }  // namespace ris
