@@ -332,27 +332,29 @@ bool Bvh::intersect(const Ray& ray, Hit& hit) const {
   float tmax = ray.tmax;
   uint32_t best = 0;
   TriangleHit th{};
-  bool found = false;
   const RaySlabs slabs(ray.origin, ray.dir);  // for both trees
-  if (trace_triangles<false>(ray, slabs, tmax, best, th)) {
+  // The closest triangle is only a candidate until the shapes and planes are traced: its record
+  // (point, error bound, normal) is built once it has won, not for a triangle behind the sphere.
+  bool triangle_won = trace_triangles<false>(ray, slabs, tmax, best, th);
+  bool found = triangle_won;
+  if (trace_shapes<false>(ray, slabs, tmax, hit)) found = true, triangle_won = false;
+  for (uint32_t j = 0; j < planes_.size(); ++j) {
+    Hit h;
+    if (planes_[j].intersect(ray, tmax, h)) {
+      found = true, triangle_won = false;
+      tmax = h.t;
+      hit = h;
+      hit.prim = num_triangles_ + num_shapes_ + j;
+    }
+  }
+  if (triangle_won) {
     const Triangle tri = tri4_[best / 4].get(best % 4);
-    found = true;
     hit.t = th.t;
     hit.p = triangle_point(tri, th, hit.p_error);
     hit.ng = tri.normal();
     hit.uv = Vec2(th.b1, th.b2);
     hit.prim = tri_ids_[best];
     hit.time = ray.time;
-  }
-  if (trace_shapes<false>(ray, slabs, tmax, hit)) found = true;
-  for (uint32_t j = 0; j < planes_.size(); ++j) {
-    Hit h;
-    if (planes_[j].intersect(ray, tmax, h)) {
-      found = true;
-      tmax = h.t;
-      hit = h;
-      hit.prim = num_triangles_ + num_shapes_ + j;
-    }
   }
   return found;
 }
