@@ -30,7 +30,9 @@
 // The scene's geometry goes into two trees: one over static triangles (the bulk), whose vertices
 // are copied in leaf order so a leaf reads consecutive memory, and a small one over analytic and
 // moving primitives, intersected through a switch on the shape. Infinite planes are kept outside
-// both and tested one by one.
+// both and tested one by one. A closest-hit query traces the triangles, then the shapes and the
+// planes with the distance found so far; the closest triangle's record (its point with the error
+// bound, its normal) is built only once it has won, not for one behind a closer shape or plane.
 //
 // Triangle leaves: the triangles are stored in groups of four (common/shapes/triangle4.hpp, 36
 // bytes per lane) and tested four at a time by one SSE watertight test that gives bit-identical
