@@ -8,7 +8,9 @@
 #include <vector>
 
 #include "common/rng.hpp"
+#include "common/bvh/bvh_wide.hpp"
 #include "common/shapes/triangle4.hpp"
+#include "common/shapes/triangle8.hpp"
 
 using namespace ris;
 
@@ -173,4 +175,84 @@ TEST_CASE("4-wide watertight test: padding never hits", "[unit]") {
     CHECK(intersect_triangle4<true>(WatertightRay4(wr), g, 0xf, kInfinity, h) == -1);
     CHECK(intersect_triangle4_scalar<false>(wr, g, 0xf, kInfinity, h) == -1);
   }
+}
+
+namespace {
+
+// The 8-wide test, from a function compiled for AVX (the test is inlined into its caller).
+template <bool kAnyHit>
+RIS_TARGET_AVX int intersect_triangle8_avx(const WatertightRay& ray, const Triangle4* g, int lanes, float tmax,
+                                           TriangleHit& hit) {
+  const WatertightRay8 ray8(ray);
+  return intersect_triangle8<kAnyHit>(ray8, g, lanes, tmax, hit);
+}
+
+}  // namespace
+
+TEST_CASE("8-wide watertight test on two groups is bit-identical to the scalar test", "[unit]") {
+  if (!cpu_has_avx()) {
+    WARN("no AVX on this processor: the 8-wide test is never used, not tested");
+    return;
+  }
+  Pcg32 rng(8, 21);
+  const float scales[] = {1e-5f, 1e-3f, 1.0f, 1e3f, 1e5f};
+  long compared = 0, hits = 0, second_group = 0, ties_across = 0, any_hits = 0;
+  for (int iter = 0; iter < 100000; ++iter) {
+    const float s = scales[rng.next_bounded(5)];
+    const Vec3 c = rng.next_float() < 0.5f ? Vec3(0.0f) : s * random_in(rng, -10, 10);
+    const Case main = make_case(rng, int(rng.next_bounded(9)), s, c);
+    alignas(16) Triangle4 g[2];
+    const int main_lane = int(rng.next_bounded(8));
+    for (int lane = 0; lane < 8; ++lane) {
+      Triangle t =
+          lane == main_lane ? main.tri : make_case(rng, int(rng.next_bounded(9)), s, c).tri;
+      const float r = rng.next_float();
+      if (lane != main_lane && r < 0.15f) t = main.tri;  // a tie, in the same group or the other
+      if (lane != main_lane && r > 0.9f) t = Triangle4::padding();
+      g[lane / 4].set(lane % 4, t);
+    }
+    float tmax = kInfinity;
+    TriangleHit probe;
+    if (rng.next_float() < 0.3f &&
+        intersect_triangle(WatertightRay(main.ray), main.tri, kInfinity, probe))
+      tmax = rng.next_float() < 0.5f ? probe.t : probe.t * (0.5f + rng.next_float());
+
+    const WatertightRay wr(main.ray);
+    // All eight lanes, or a leaf's part: from some lane of the first group to some of the second.
+    const int lo = int(rng.next_bounded(4)), hi = 5 + int(rng.next_bounded(4));
+    const int lanes = rng.next_float() < 0.5f ? 0xff : (0xff >> (8 - hi)) & (0xff << lo);
+    TriangleHit h_scalar{}, h_avx{};
+    const int lane_scalar = intersect_triangle8_scalar<false>(wr, g, lanes, tmax, h_scalar);
+    const int lane_avx = intersect_triangle8_avx<false>(wr, g, lanes, tmax, h_avx);
+    INFO("iter " << iter << " scale " << s << " tmax " << tmax << " lanes " << lanes);
+    REQUIRE(lane_avx == lane_scalar);
+    if (lane_scalar >= 0) {
+      REQUIRE(same_bits(h_avx, h_scalar));
+      ++hits;
+      if (lane_scalar >= 4) ++second_group;
+      for (int lane = 4; lane < 8 && lane_scalar < 4; ++lane) {  // a second-group lane at the same t
+        TriangleHit h;
+        if ((lanes >> lane & 1) && intersect_triangle(wr, g[1].get(lane - 4), tmax, h) &&
+            h.t == h_scalar.t)
+          ++ties_across;
+      }
+    }
+    const int any_scalar = intersect_triangle8_scalar<true>(wr, g, lanes, tmax, h_scalar);
+    const int any_avx = intersect_triangle8_avx<true>(wr, g, lanes, tmax, h_avx);
+    REQUIRE((any_avx >= 0) == (any_scalar >= 0));
+    if (any_avx >= 0) {
+      TriangleHit h;  // the lane it names is one asked for, and does hit
+      REQUIRE((lanes >> any_avx & 1) == 1);
+      REQUIRE(intersect_triangle(wr, g[any_avx / 4].get(any_avx % 4), tmax, h));
+      ++any_hits;
+    }
+    ++compared;
+  }
+  INFO("hits " << hits << " in the second group " << second_group << " ties across groups "
+               << ties_across);
+  // Both groups won, and ties between the groups (the first must keep them) were met.
+  CHECK(hits > compared / 10);
+  CHECK(second_group > hits / 5);
+  CHECK(ties_across > 500);
+  CHECK(any_hits >= hits);
 }

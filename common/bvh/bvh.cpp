@@ -2,6 +2,7 @@
 #include "common/bvh/bvh.hpp"
 
 #include "common/bvh/bvh_parallel.hpp"
+#include "common/shapes/triangle8.hpp"
 
 #include <bit>
 
@@ -67,8 +68,8 @@ RIS_TARGET_AVX inline int slab_test_wide(const Bvh8Node& node, const RaySlabs& s
 // once. One child hit: it is visited next. More: they are pushed, sorted by entry distance with the
 // nearest on top, and the nearest is popped and visited next; each entry keeps its entry distance,
 // so that a popped entry farther than the closest hit found so far is dropped unopened. Leaves are
-// visited like nodes, as (first, count) entries. (Always inlined into traverse4 and traverse8, so
-// that the 8-wide loop is compiled for AVX as a whole, the leaf test included.)
+// visited like nodes, as (first, count) entries. (Always inlined into traverse4 and trace_triangles8,
+// so that the 8-wide loop is compiled for AVX as a whole, the leaf test included.)
 template <typename Node, typename LeafFn>
 [[gnu::always_inline]] inline void traverse_wide(const std::span<const Node> nodes, const RaySlabs& slabs,
                                                  const float& tmax, LeafFn&& leaf) {
@@ -121,11 +122,59 @@ template <typename LeafFn>
 void traverse4(const std::span<const Bvh4Node> nodes, const RaySlabs& slabs, const float& tmax, LeafFn&& leaf) {
   traverse_wide(nodes, slabs, tmax, leaf);
 }
-// Called only when cpu_has_avx() (the layout Wide8 is chosen only then).
-template <typename LeafFn>
-RIS_TARGET_AVX void traverse8(const std::span<const Bvh8Node> nodes, const RaySlabs& slabs, const float& tmax,
-                              LeafFn&& leaf) {
-  traverse_wide(nodes, slabs, tmax, leaf);
+
+// The Wide8 layout's leaves: their groups two at a time in the eight lanes of AVX
+// (common/shapes/triangle8.hpp) and a last odd group in four, the same hits as one group after the
+// other (trace_triangles' leaf for the other layouts). A function object, not a lambda: its call
+// operator is compiled for AVX, so that the 8-wide test is inlined into it.
+template <bool kAnyHit>
+struct TriangleLeaf8 {
+  const Triangle4* groups;
+  const WatertightRay4& wray4;
+  const WatertightRay8& wray8;
+  float& tmax;
+  uint32_t& best;
+  TriangleHit& best_hit;
+  bool& found;
+
+  RIS_TARGET_AVX bool operator()(uint32_t first_slot, uint32_t count) const {
+    const uint32_t end = first_slot + count;
+    for (uint32_t g = first_slot / 4; 4 * g < end;) {
+      // The leaf's lanes of this group, or of this group and the next, from lo.
+      const uint32_t base = 4 * g;
+      const uint32_t lo = std::max(first_slot, base) - base;
+      TriangleHit h;
+      int lane;
+      if (base + 4 < end) {
+        const uint32_t hi = std::min(end, base + 8) - base;
+        lane = intersect_triangle8<kAnyHit>(wray8, groups + g, (0xff >> (8 - hi)) & (0xff << lo), tmax, h);
+        g += 2;
+      } else {
+        const uint32_t hi = end - base;
+        lane = intersect_triangle4<kAnyHit>(wray4, groups[g], (0xf >> (4 - hi)) & (0xf << lo), tmax, h);
+        g += 1;
+      }
+      if (lane < 0) continue;
+      found = true;
+      if (kAnyHit) return true;
+      tmax = h.t;
+      best = base + uint32_t(lane);
+      best_hit = h;
+    }
+    return false;
+  }
+};
+
+// The Wide8 layout's loop. Called only when cpu_has_avx().
+template <bool kAnyHit>
+RIS_TARGET_AVX bool trace_triangles8(const std::span<const Bvh8Node> nodes, const Triangle4* groups,
+                                     const WatertightRay& wray, const RaySlabs& slabs, float& tmax, uint32_t& best,
+                                     TriangleHit& best_hit) {
+  const WatertightRay4 wray4(wray);
+  const WatertightRay8 wray8(wray);
+  bool found = false;
+  traverse_wide(nodes, slabs, tmax, TriangleLeaf8<kAnyHit>{groups, wray4, wray8, tmax, best, best_hit, found});
+  return found;
 }
 
 }  // namespace
@@ -240,6 +289,8 @@ bool Bvh::trace_triangles(const Ray& ray, const RaySlabs& slabs, float& tmax, ui
                           TriangleHit& best_hit) const {
   if (tri4_.empty()) return false;
   const WatertightRay wray(ray);
+  if (layout_ == BvhLayout::Wide8)
+    return trace_triangles8<kAnyHit>(tri_nodes8_, tri4_.data(), wray, slabs, tmax, best, best_hit);
   const WatertightRay4 wray4(wray);
   bool found = false;
   // A leaf's groups in order; within a group the lanes in order (the closest hit of the group,
@@ -262,9 +313,7 @@ bool Bvh::trace_triangles(const Ray& ray, const RaySlabs& slabs, float& tmax, ui
     }
     return false;
   };
-  if (layout_ == BvhLayout::Wide8)
-    traverse8(tri_nodes8_, slabs, tmax, leaf);
-  else if (layout_ == BvhLayout::Wide4)
+  if (layout_ == BvhLayout::Wide4)
     traverse4(tri_nodes4_, slabs, tmax, leaf);
   else
     traverse(tri_nodes_, slabs, tmax, leaf);

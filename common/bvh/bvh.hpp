@@ -39,6 +39,8 @@
 // hits to the scalar one. A leaf's range is in lanes ("slots"): consecutive, placed so that a leaf
 // of n triangles spans the fewest groups, ceil(n / 4) (a new group is started only when it would
 // span more; the lanes skipped are padding). Small leaves share groups, each testing its own lanes.
+// In the Wide8 layout a leaf tests its groups two at a time in the eight lanes of AVX
+// (common/shapes/triangle8.hpp), the same hits as one group after the other.
 //
 // Primitive ids in Hit::prim: triangles [0, T), then shapes [T, T + S), then planes.
 #pragma once

@@ -108,6 +108,30 @@ inline __m128 max4(__m128 a, __m128 b) { return _mm_max_ps(b, a); }
 inline __m128 max4(__m128 a, __m128 b, __m128 c) { return max4(a, max4(b, c)); }
 inline __m128 splat(float x) { return _mm_set1_ps(x); }
 
+// The lanes of hit_mask and scalar_mask in order, each against the best t so far (the scalar
+// loop's order): a lane of hit_mask takes the packed test's t and barycentrics, one of scalar_mask
+// is decided by the scalar test. Lane l is lane l % 4 of groups[l / 4]. Returns the lane accepted
+// last (the closest), or -1.
+template <bool kAnyHit>
+[[gnu::always_inline]] inline int accept_lanes(const WatertightRay& ray, const Triangle4* groups, int hit_mask,
+                                               int scalar_mask, const float* ts, const float* b0, const float* b1,
+                                               const float* b2, float tmax, TriangleHit& hit) {
+  int best = -1;
+  for (unsigned m = static_cast<unsigned>(hit_mask | scalar_mask); m != 0; m &= m - 1) {
+    const int lane = std::countr_zero(m);
+    if (hit_mask & (1 << lane)) {
+      if (!(ts[lane] < tmax)) continue;
+      hit = {ts[lane], b0[lane], b1[lane], b2[lane]};
+    } else if (!intersect_triangle(ray, groups[lane / 4].get(lane % 4), tmax, hit)) {
+      continue;
+    }
+    best = lane;
+    if (kAnyHit) break;
+    tmax = hit.t;
+  }
+  return best;
+}
+
 }  // namespace triangle_detail
 
 // The SSE test: the same answer as intersect_triangle4_scalar, bit for bit (tested). With kAnyHit
@@ -199,20 +223,7 @@ template <bool kAnyHit>
   _mm_store_ps(b0, _mm_mul_ps(e0, inv_det));
   _mm_store_ps(b1, _mm_mul_ps(e1, inv_det));
   _mm_store_ps(b2, _mm_mul_ps(e2, inv_det));
-  int best = -1;
-  for (unsigned m = static_cast<unsigned>(hit_mask | scalar_mask); m != 0; m &= m - 1) {
-    const int lane = std::countr_zero(m);
-    if (hit_mask & (1 << lane)) {
-      if (!(ts[lane] < tmax)) continue;
-      hit = {ts[lane], b0[lane], b1[lane], b2[lane]};
-    } else if (!intersect_triangle(r.ray, g.get(lane), tmax, hit)) {
-      continue;
-    }
-    best = lane;
-    if (kAnyHit) break;
-    tmax = hit.t;
-  }
-  return best;
+  return triangle_detail::accept_lanes<kAnyHit>(r.ray, &g, hit_mask, scalar_mask, ts, b0, b1, b2, tmax, hit);
 }
 
 #else
