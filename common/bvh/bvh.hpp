@@ -30,13 +30,17 @@
 // The scene's geometry goes into two trees: one over static triangles (the bulk), whose vertices
 // are copied in leaf order so a leaf reads consecutive memory, and a small one over analytic and
 // moving primitives, intersected through a switch on the shape. Infinite planes are kept outside
-// both and tested one by one.
+// both and tested one by one. A closest-hit query traces the triangles, then the shapes and the
+// planes with the distance found so far; the closest triangle's record (its point with the error
+// bound, its normal) is built only once it has won, not for one behind a closer shape or plane.
 //
 // Triangle leaves: the triangles are stored in groups of four (common/shapes/triangle4.hpp, 36
 // bytes per lane) and tested four at a time by one SSE watertight test that gives bit-identical
 // hits to the scalar one. A leaf's range is in lanes ("slots"): consecutive, placed so that a leaf
 // of n triangles spans the fewest groups, ceil(n / 4) (a new group is started only when it would
 // span more; the lanes skipped are padding). Small leaves share groups, each testing its own lanes.
+// In the Wide8 layout a leaf tests its groups two at a time in the eight lanes of AVX
+// (common/shapes/triangle8.hpp), the same hits as one group after the other.
 //
 // Primitive ids in Hit::prim: triangles [0, T), then shapes [T, T + S), then planes.
 #pragma once
