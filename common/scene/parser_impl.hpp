@@ -366,6 +366,10 @@ const char* unsupported_reason(const std::string& w);
 // POV-Ray's objects outside the subset (CSG difference, cylinder ...): read, so that a scene may
 // declare them, and refused where placed. Null for any other word.
 const char* unsupported_object(const std::string& w);
+// The shapes an object node stands for, as the scene-size guard counts them, at most kMaxShapes + 1:
+// a CSG or reference its children's, a mesh its faces, a light one and its looks_like, anything
+// else two (a RectLight's two triangles; one for every other shape).
+std::uint64_t shape_count(const Node& n);
 // The directories searched for #include after the including file's own (--include first, then
 // POV-Ray's installed include folder when there is one).
 std::vector<std::string> include_search_dirs(const ParseOptions& o);
