@@ -325,7 +325,7 @@ bool Bvh::intersect_primitive(uint32_t s, const Ray& ray, float tmax, Hit& hit) 
   if (!prim.clip) return intersect_placed(s, ray, tmax, hit);
   // A CSG operand's surface (common/shapes/csg.hpp): a hit outside its region is passed, and the
   // ray goes on from just beyond it (offset robustly, in the ray's direction) to the next hit, as
-  // many times as the leaf can meet a ray (max_ray_hits: a convex leaf two, a plane one).
+  // many times as the leaf can meet a ray (max_ray_hits: two for a convex leaf, a plane included).
   Ray r = ray;
   const double dd = glm::dot(DVec3(ray.dir), DVec3(ray.dir));
   const int hits = max_ray_hits(prim.shape) + 1;
