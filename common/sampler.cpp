@@ -149,7 +149,8 @@ void Sampler::start_pixel_sample(uint32_t px, uint32_t py, uint32_t sample_index
   py_ = py;
   sample_index_ = sample_index;
   std::fill(std::begin(count_), std::end(count_), 0u);
-  stream_started_ = 0;
+  if (kind_ == SamplerKind::Random)
+    for (int u = 0; u < kUses; ++u) seed_stream(static_cast<SampleUse>(u));
 }
 
 uint32_t Sampler::dimensions_used_total() const {

@@ -72,13 +72,10 @@ class Sampler {
   static int index(SampleUse use) { return static_cast<int>(use); }
   // A 64-bit key of the current request (pixel, use, count, seed); advances the count of `use`.
   uint64_t next_request(SampleUse use);
-  // The Random stream of `use`, seeded on its first request in this pixel sample.
-  Pcg32& random_stream(SampleUse use) {
-    const uint32_t bit = 1u << index(use);
-    if (!(stream_started_ & bit)) seed_stream(use);
-    stream_started_ |= bit;
-    return streams_[index(use)];
-  }
+  // The Random stream of `use`: every use's stream is seeded in start_pixel_sample, all eight at
+  // once (24 mix_bits per pixel sample), which costs less than asking on every draw whether this
+  // one is seeded yet (5 % of a path tracer's time).
+  Pcg32& random_stream(SampleUse use) { return streams_[index(use)]; }
   void seed_stream(SampleUse use);
   float get_1d_pattern(SampleUse use);  // Stratified and Sobol
   Vec2 get_2d_pattern(SampleUse use);
@@ -91,7 +88,6 @@ class Sampler {
   uint64_t pixel_key_ = 0;  // hash of (pixel, seed), the root of every request's key
   bool pixel_key_valid_ = false;  // pixel_key_ and the pixel's hashes belong to (px_, py_)
   uint32_t count_[kUses] = {};
-  uint32_t stream_started_ = 0;  // bit per use: its Random stream is seeded for this pixel sample
   // The Random streams are pixel_sample_rng(px, py, sample index, use seed), use seed =
   // hash_u64(seed, use). That hash of four integers is a tree of mix_bits (rng.hpp hash_u64); its
   // parts that depend on the use alone, on the pixel alone or on the sample index alone are kept,
