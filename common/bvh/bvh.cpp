@@ -22,8 +22,15 @@ void traverse(const std::span<const BvhNode> nodes, const RaySlabs& slabs, const
     uint32_t node;
     float t_enter;
   };
+  if (nodes.empty()) return;
+  // A tree of one leaf (a scene's few shapes): its primitives are tested at once; the root's box
+  // test would only repeat what their own tests decide (a conservative box culls no hit).
+  if (nodes[0].count != 0) {
+    leaf(nodes[0].offset, nodes[0].count);
+    return;
+  }
   float t_root;
-  if (nodes.empty() || !slab_test(nodes[0].lo, nodes[0].hi, slabs, tmax, t_root)) return;
+  if (!slab_test(nodes[0].lo, nodes[0].hi, slabs, tmax, t_root)) return;
   Entry stack[kStackSize];
   int sp = 0;
   uint32_t index = 0;
