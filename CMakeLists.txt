@@ -20,6 +20,7 @@ option(RIS_TESTS "Build the tests" ON)
 option(RIS_BENCH "Build the benchmarks" ON)
 option(RIS_SIMD "The SSE and AVX kernels (OFF: their scalar references everywhere; ./ris test-scalar)" ON)
 option(RIS_NATIVE "Compile for the building machine's processor (-march=native -ffp-contract=off)" ON)
+option(RIS_LTO "Link the chapter programs with link-time optimisation (GCC Release builds)" ON)
 
 add_compile_options(-Wall -Wextra)
 if(RIS_WERROR)
@@ -50,6 +51,22 @@ if(RIS_NATIVE AND RIS_HAVE_MARCH_NATIVE)
   # portable build's (the hand-written kernels choose SSE or AVX at run time either way).
   add_compile_options(-march=native -ffp-contract=off)
 endif()
+# Link-time optimisation for the chapter programs only: the core's objects carry both their
+# ordinary code and GCC's intermediate form (-ffat-lto-objects), so a chapter's link may inline
+# across the core's files while the tests, tools and benchmarks link the ordinary code without
+# optimising the core again. The same operations in the same order (-ffp-contract=off, no
+# -ffast-math): the images are the same bytes.
+set(RIS_LTO_ON OFF)
+if(RIS_LTO AND CMAKE_BUILD_TYPE STREQUAL "Release" AND NOT RIS_SANITIZE
+   AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  set(RIS_LTO_ON ON)
+  if(CMAKE_CXX_COMPILER_AR)
+    set(CMAKE_AR ${CMAKE_CXX_COMPILER_AR})
+  endif()
+  if(CMAKE_CXX_COMPILER_RANLIB)
+    set(CMAKE_RANLIB ${CMAKE_CXX_COMPILER_RANLIB})
+  endif()
+endif()
 if(RIS_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   # GCC 12 reports false maybe-uninitialized warnings inside libstdc++ (std::regex, std::function)
@@ -70,6 +87,11 @@ include_directories(${CMAKE_SOURCE_DIR})
 
 add_subdirectory(common)
 add_subdirectory(chapters)
+if(RIS_LTO_ON)
+  # GCC's linker plugin optimises at link time whatever objects carry the intermediate form,
+  # -flto or not: the programs below link the core's ordinary code (-fno-lto).
+  add_link_options(-fno-lto)
+endif()
 add_subdirectory(tools)
 if(RIS_TESTS)
   enable_testing()

@@ -80,7 +80,10 @@ def run(cmd, log, cwd=None, env=None):
 def build_copy(ctx):
     """Configure (once) and build the copy in DIR/build; the build directory."""
     build = os.path.join(ctx.out, "build")
-    cmd = ["cmake", "-S", ctx.out, "-B", build, "-DCMAKE_BUILD_TYPE=Release", "-DRIS_WERROR=OFF"]
+    # RIS_LTO=OFF: the copy's chapter links need not optimise the core again (the tests' results
+    # do not depend on it).
+    cmd = ["cmake", "-S", ctx.out, "-B", build, "-DCMAKE_BUILD_TYPE=Release", "-DRIS_WERROR=OFF",
+           "-DRIS_LTO=OFF"]
     if not os.path.isfile(os.path.join(build, "CMakeCache.txt")) and shutil.which("ninja"):
         cmd += ["-G", "Ninja"]
     if run(cmd, ctx.log) != 0 or run(["cmake", "--build", build, "-j", str(ctx.jobs)], ctx.log):
