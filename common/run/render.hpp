@@ -32,7 +32,10 @@ namespace ris {
 
 // Per-thread state handed to the sample function. ctx.sampler is already started at the pixel
 // sample being computed. Counters are summed over threads into the RenderResult.
-struct ThreadContext {
+// Each context has cache lines of its own (64 bytes on x86): a thread writes its context on every
+// sample and every ray, and two contexts side by side in one line made the two cores pass that line
+// to and fro (ch11 on two threads spent 14 % more CPU time than without the alignment).
+struct alignas(64) ThreadContext {
   Sampler sampler;
   // In [0, resolve_thread_count(settings.threads)): a chapter that needs per-thread scratch memory
   // allocates one per thread before render() and indexes it with this.
