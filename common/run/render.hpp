@@ -34,7 +34,8 @@ namespace ris {
 // sample being computed. Counters are summed over threads into the RenderResult.
 // Each context has cache lines of its own (64 bytes on x86): a thread writes its context on every
 // sample and every ray, and two contexts side by side in one line made the two cores pass that line
-// to and fro (ch11 on two threads spent 14 % more CPU time than without the alignment).
+// to and fro (without the alignment ch11 on two threads spent up to 14 % more CPU time, depending
+// on where the host ran the two cores).
 struct alignas(64) ThreadContext {
   Sampler sampler;
   // In [0, resolve_thread_count(settings.threads)): a chapter that needs per-thread scratch memory
